@@ -1,0 +1,1 @@
+"""The `eacorl` command line."""

@@ -1,0 +1,205 @@
+"""The subcommands behind `eacorl`; each takes the parsed arguments and returns an exit code."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from eacorl.config.loader import config_to_yaml, load_config, load_run_config, presets, save_config
+from eacorl.config.schema import ConfigError, RunCfg
+from eacorl.design.design_map import design_map_for, load_design_map
+from eacorl.design.hardware import hardware_values
+
+PRINT_EVERY = 10  # PPO iterations between console lines
+
+
+def resolve_config(args: argparse.Namespace) -> RunCfg:
+    preset = args.preset or _default_preset(args.task)
+    overrides = list(args.overrides)
+    for flag, key in (
+        ("seed", "seed"),
+        ("device", "device"),
+        ("num_envs", "env.num_envs"),
+        ("method", "codesign.method"),
+    ):
+        value = getattr(args, flag, None)
+        if value is not None:
+            overrides.append(f"{key}={value}")
+    return load_config(args.task, preset, args.config_file, overrides)
+
+
+def _default_preset(task: str) -> str | None:
+    """A task's everyday preset: `quick` (chin-up) or `default` (validation tasks)."""
+    try:
+        available = presets(task)
+    except FileNotFoundError:
+        return None
+    return next((p for p in ("quick", "default") if p in available), None)
+
+
+def print_config(args: argparse.Namespace) -> int:
+    print(config_to_yaml(resolve_config(args)), end="")
+    return 0
+
+
+def codesign(args: argparse.Namespace) -> int:
+    cfg = resolve_config(args)
+    out = (
+        Path(args.out)
+        if args.out
+        else Path("runs") / (f"{cfg.task}_{cfg.codesign.method}_s{cfg.seed}_{time.strftime('%Y%m%d-%H%M%S')}")
+    )
+    if (out / "config.yaml").exists():
+        raise ConfigError(
+            f"--out: run folder '{out}' already holds a run; continue it with `eacorl resume {out}` "
+            "or choose another folder"
+        )
+    out.mkdir(parents=True, exist_ok=True)
+    save_config(cfg, out / "config.yaml")
+    return _run(cfg, out)
+
+
+def resume(args: argparse.Namespace) -> int:
+    run = Path(args.run)
+    cfg = load_run_config(run / "config.yaml")
+    return _run(cfg, run)
+
+
+def _run(cfg: RunCfg, out: Path) -> int:
+    from eacorl.codesign.loop import run_codesign
+    from eacorl.codesign.run_store import RunStore
+    from eacorl.rl.ppo_trainer import PpoTrainer
+    from eacorl.tasks import env_factory
+
+    design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
+    space = design_map.space
+    store = RunStore(out)
+    env = env_factory(cfg.task)(cfg, design_map)
+    trainer = PpoTrainer(
+        env,
+        cfg.ppo,
+        log_dir=str(store.tensorboard),
+        device=cfg.device,
+        seed=cfg.seed,
+        print_every=PRINT_EVERY,
+    )
+    print(
+        f"eacorl: {cfg.codesign.method} on {cfg.task}, {cfg.cmaes.generations} generations of "
+        f"{cfg.cmaes.population_size} designs, {cfg.env.num_envs} envs -> {out}",
+        flush=True,
+    )
+
+    def report(p) -> None:
+        label = "pre-training" if p.generation == 0 else f"generation {p.generation}/{p.generations}"
+        print(
+            f"[{label}] J* = {p.best_fitness:.3f} (this generation {p.generation_best:.3f}) | "
+            f"{p.env_steps:,} env steps | elapsed {_hms(p.elapsed_s)} | left ~{_hms(p.remaining_s)}",
+            flush=True,
+        )
+
+    result = run_codesign(cfg, space, trainer, store, on_progress=report)
+    print(
+        f"best design (generation {result.best_generation}): "
+        + ", ".join(f"{k}={v:.3f}" for k, v in space.as_dict(result.best_design).items())
+        + f"  J* = {result.best_fitness:.3f}"
+    )
+    print(f"run folder: {out} (best.json, generations.csv, policy.onnx)")
+    return 0
+
+
+def sweep(args: argparse.Namespace) -> int:
+    if args.oracle:
+        return _oracle(args)
+    if args.run is None:
+        raise ConfigError("sweep: give a run folder (eacorl sweep RUN --grid a,b), or --oracle --task TASK")
+    from eacorl.codesign.run_store import RunStore
+    from eacorl.codesign.sweep import parse_pairs, sweep_grid
+    from eacorl.rl.ppo_trainer import PpoTrainer
+    from eacorl.tasks import env_factory
+
+    run = Path(args.run)
+    cfg = load_run_config(run / "config.yaml")
+    store = RunStore(run)
+    checkpoint = store.latest_checkpoint()
+    if checkpoint is None or not (checkpoint / "best.pt").exists():
+        raise ConfigError(f"sweep: run '{run}' has no completed generation with a best policy yet")
+    design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
+    space = design_map.space
+    pairs = parse_pairs(space, args.grid)
+    env = env_factory(cfg.task)(cfg, design_map)
+    trainer = PpoTrainer(env, cfg.ppo, log_dir=None, device=cfg.device, seed=cfg.seed)
+    policy = trainer.load(checkpoint / "best.pt")
+    best = json.loads(store.best_path.read_text())
+    base = space.from_dict(best["design"])
+    for pair in pairs:
+        grid = sweep_grid(
+            trainer, policy, space, base, pair, args.resolution or 7, cfg.cmaes.population_size, seed=cfg.seed
+        )
+        path = store.sweep_path(pair)
+        grid.save(path)
+        a, b = np.unravel_index(np.argmin(grid.fitness), grid.fitness.shape)
+        print(
+            f"{pair[0]} x {pair[1]}: best {pair[0]}={grid.axes[0][a]:.3f}, {pair[1]}={grid.axes[1][b]:.3f} "
+            f"fitness {grid.fitness[a, b]:.3f} -> {path}",
+            flush=True,
+        )
+    return 0
+
+
+def _oracle(args: argparse.Namespace) -> int:
+    import importlib
+
+    if args.task is None:
+        raise ConfigError("sweep --oracle: name the task with --task (e.g. --task gearlift)")
+    try:
+        oracle = importlib.import_module(f"eacorl.tasks.{args.task}.oracle")
+    except ModuleNotFoundError:
+        raise ConfigError(
+            f"sweep --oracle: task '{args.task}' has no independent oracle (gearlift has)"
+        ) from None
+    cfg = load_config(args.task, args.preset or _default_preset(args.task))
+    kwargs = {"resolution": args.resolution} if args.resolution else {}
+    result = oracle.oracle_optimum(cfg, **kwargs)
+    print("optimum: " + ",".join(f"{k}={v:.3f}" for k, v in result.design.items()))
+    return 0
+
+
+def gears(args: argparse.Namespace) -> int:
+    design_map = load_design_map(args.robot)
+    space = design_map.space
+    design = space.parse(args.design)
+    scaled = space.scaled_limits(
+        design[None], design_map.torque, design_map.velocity, np.zeros(len(space.joints))
+    )
+    index = {joint: j for j, joint in enumerate(space.joints)}
+    print("design: " + ", ".join(f"{k}={v:g}" for k, v in space.as_dict(design).items()))
+    width = max(len(a.name) for g in space.groups for a in g.actuators)
+    lead_header = f"{'actuator':<{width}} {'group':<9} {'factor':>6}  {'original':>10}  {'co-designed':>11}"
+    header = f"{lead_header}  {'joint':<13} {'torque N·m':>18}  {'velocity rad/s':>18}"
+    print(header)
+    print("-" * len(header))
+    for value in hardware_values(space, design):
+        act = next(
+            a for g in space.groups if g.name == value.group for a in g.actuators if a.name == value.actuator
+        )
+        lead = (
+            f"{value.actuator:<{width}} {value.group:<9} {value.factor:>6.4g}  "
+            f"{value.format(value.original):>10}  {value.format(value.designed):>11}"
+        )
+        for joint in act.joints:
+            j = index[joint]
+            print(
+                f"{lead}  {joint:<13} {design_map.torque[j]:>8.5g} -> {scaled.torque[0, j]:<8.5g}  "
+                f"{design_map.velocity[j]:>8.5g} -> {scaled.velocity[0, j]:<8.5g}".rstrip()
+            )
+            lead = " " * len(lead)
+    return 0
+
+
+def _hms(seconds: float) -> str:
+    seconds = round(seconds)
+    return f"{seconds // 3600:d}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"

@@ -1,0 +1,101 @@
+"""Fitness of a trained policy over a grid of designs: two groups varied, the others held at a base design.
+
+This is what the report's heat-maps draw, and an independent check of what CMA-ES found. The grid is
+evaluated with the same `evaluate` (hence the same fitness) as the co-design loops, a population-sized
+batch of designs at a time, so it runs on the environments the run was trained with.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations
+from pathlib import Path
+
+import numpy as np
+
+from eacorl.codesign.trainer import Policy, PolicyTrainer
+from eacorl.design.design_space import DesignError, DesignSpace
+from eacorl.utils.atomic import atomic_write
+
+
+@dataclass
+class FitnessGrid:
+    groups: tuple[str, str]
+    axes: tuple[np.ndarray, np.ndarray]  # factor values along each group
+    fitness: np.ndarray  # [len(axes[0]), len(axes[1])]
+    success: np.ndarray
+    base_design: np.ndarray
+
+    def save(self, path: str | Path) -> None:
+        atomic_write(
+            path,
+            lambda f: np.savez(
+                f,
+                groups=np.array(self.groups),
+                axis0=self.axes[0],
+                axis1=self.axes[1],
+                fitness=self.fitness,
+                success=self.success,
+                base_design=self.base_design,
+            ),
+        )
+
+    @staticmethod
+    def load(path: str | Path) -> FitnessGrid:
+        with np.load(path) as data:
+            return FitnessGrid(
+                tuple(str(g) for g in data["groups"]),
+                (data["axis0"], data["axis1"]),
+                data["fitness"],
+                data["success"],
+                data["base_design"],
+            )
+
+
+def parse_pairs(space: DesignSpace, text: str) -> list[tuple[str, str]]:
+    """'all' (every pair of groups) or 'a,b[;c,d...]'."""
+    if text == "all":
+        return list(combinations(space.names, 2))
+    pairs = []
+    for item in text.split(";"):
+        names = tuple(n.strip() for n in item.split(","))
+        if len(names) != 2 or names[0] == names[1]:
+            raise DesignError(f"a grid is two different groups 'a,b', got '{item}'")
+        for name in names:
+            if name not in space.names:
+                raise DesignError(f"unknown design group '{name}'; groups are: {', '.join(space.names)}")
+        pairs.append(names)
+    return pairs
+
+
+def sweep_grid(
+    trainer: PolicyTrainer,
+    policy: Policy,
+    space: DesignSpace,
+    base_design: np.ndarray,
+    groups: tuple[str, str],
+    resolution: int,
+    batch_size: int,
+    seed: int,
+) -> FitnessGrid:
+    if resolution < 2:
+        raise DesignError(f"a grid needs at least 2 points per axis, got {resolution}")
+    i, j = space.names.index(groups[0]), space.names.index(groups[1])
+    axes = (
+        np.linspace(space.lower[i], space.upper[i], resolution),
+        np.linspace(space.lower[j], space.upper[j], resolution),
+    )
+    designs = np.tile(np.asarray(base_design, dtype=float), (resolution * resolution, 1))
+    designs[:, i] = np.repeat(axes[0], resolution)
+    designs[:, j] = np.tile(axes[1], resolution)
+    fitness = np.empty(len(designs))
+    success = np.empty(len(designs))
+    for start in range(0, len(designs), batch_size):
+        chunk = designs[start : start + batch_size]
+        # The env needs exactly batch_size designs; pad the last chunk with repeats and drop them after.
+        padded = np.concatenate([chunk, np.repeat(chunk[-1:], batch_size - len(chunk), axis=0)])
+        evaluation = trainer.evaluate(policy, padded, seed)
+        fitness[start : start + len(chunk)] = -evaluation.reward[: len(chunk)]
+        success[start : start + len(chunk)] = evaluation.success[: len(chunk)]
+    shape = (resolution, resolution)
+    return FitnessGrid(groups, axes, fitness.reshape(shape), success.reshape(shape), np.asarray(base_design))

@@ -1,0 +1,183 @@
+"""The run configuration as plain dataclasses. Defaults are the original study's (SPEC.md; `paper` preset).
+
+Each dataclass checks its own fields in `__post_init__`; cross-field rules live in `RunCfg`. Errors are
+`ConfigError`s that name the field, so the loader can report the full dotted path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+
+class ConfigError(ValueError):
+    """A configuration value that is not allowed; the message names the field and what is allowed."""
+
+
+def require(ok: bool, name: str, message: str) -> None:
+    if not ok:
+        raise ConfigError(f"{name}: {message}")
+
+
+@dataclass
+class DesignCfg:
+    """Which robot is co-designed, and over which bounds."""
+
+    robot: str = "rh5"  # a robot shipped with eacorl, or the path of a design map (.yaml)
+    bounds: tuple[float, float] | None = (0.5, 4.0)  # common bounds of every group; null keeps the map's own
+    actuator_model: Literal["limits", "physical"] = (
+        "limits"  # physical: armature ~ d^2 and torque-speed envelope
+    )
+
+    def __post_init__(self) -> None:
+        if self.bounds is not None:
+            lo, hi = self.bounds
+            require(0 < lo < hi, "bounds", f"need 0 < lower < upper, got [{lo}, {hi}]")
+
+
+@dataclass
+class CmaesCfg:
+    """PyCMA in the normalised space [0, 1]^G (see eacorl.design.design_space for the mapping)."""
+
+    population_size: int = 50  # N_pop
+    parents: int = 10  # CMA_mu
+    initial_mean: float = 0.2  # theta0, normalised: factor lower + 0.2 * (upper - lower)
+    initial_sigma: float = 0.3  # sigma0, normalised
+    generations: int = 50  # N_evol
+
+    def __post_init__(self) -> None:
+        require(
+            self.population_size >= 2, "population_size", f"must be at least 2, got {self.population_size}"
+        )
+        require(
+            1 <= self.parents <= self.population_size,
+            "parents",
+            f"must be between 1 and population_size ({self.population_size}), got {self.parents}",
+        )
+        require(
+            0.0 <= self.initial_mean <= 1.0,
+            "initial_mean",
+            f"is normalised, must lie in [0, 1], got {self.initial_mean}",
+        )
+        require(self.initial_sigma > 0, "initial_sigma", f"must be positive, got {self.initial_sigma}")
+        require(self.generations >= 1, "generations", f"must be at least 1, got {self.generations}")
+
+
+@dataclass
+class CodesignCfg:
+    """The two loops of SPEC.md section 1: how the policy is trained and carried across generations."""
+
+    method: Literal["ea-corl", "pt-ft", "fixed"] = "ea-corl"
+    base_iterations: int = 5000  # PPO iterations of the base (pre-trained) policy
+    adaptation_iterations: int = 2500  # N_train: PPO iterations per generation
+    adaptation_learning_rate: float = 1e-5  # fixed learning rate of the per-generation fine-tuning
+    pretrain_resample_interval: int = (
+        50  # PT-FT: PPO iterations between redraws of its universal design sample
+    )
+
+    def __post_init__(self) -> None:
+        require(
+            self.base_iterations >= 1, "base_iterations", f"must be at least 1, got {self.base_iterations}"
+        )
+        require(
+            self.adaptation_iterations >= 1,
+            "adaptation_iterations",
+            f"must be at least 1, got {self.adaptation_iterations}",
+        )
+        require(
+            self.adaptation_learning_rate > 0,
+            "adaptation_learning_rate",
+            f"must be positive, got {self.adaptation_learning_rate}",
+        )
+        require(
+            self.pretrain_resample_interval >= 1,
+            "pretrain_resample_interval",
+            f"must be at least 1, got {self.pretrain_resample_interval}",
+        )
+
+
+@dataclass
+class PpoCfg:
+    """PPO (rsl_rl) and the design-aware actor-critic."""
+
+    num_steps_per_env: int = 24
+    learning_rate: float = 1e-3  # of the base policy; adaptation uses codesign.adaptation_learning_rate
+    schedule: Literal["adaptive", "fixed"] = "adaptive"
+    desired_kl: float = 0.01
+    num_learning_epochs: int = 5
+    num_mini_batches: int = 4
+    clip_param: float = 0.2
+    gamma: float = 0.99
+    lam: float = 0.95
+    entropy_coef: float = 0.005
+    value_loss_coef: float = 1.0
+    max_grad_norm: float = 1.0
+    init_noise_std: float = 1.0
+    actor_hidden_dims: tuple[int, ...] = (512, 256, 128)
+    critic_hidden_dims: tuple[int, ...] = (512, 256, 128)
+    design_encoder_dims: tuple[int, ...] = (64,)
+    design_latent_dim: int = 16
+    activation: Literal["elu", "relu", "tanh", "selu", "lrelu"] = "elu"
+    empirical_normalization: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("num_steps_per_env", "num_learning_epochs", "num_mini_batches", "design_latent_dim"):
+            require(getattr(self, name) >= 1, name, f"must be at least 1, got {getattr(self, name)}")
+        for name in ("learning_rate", "desired_kl", "clip_param", "max_grad_norm", "init_noise_std"):
+            require(getattr(self, name) > 0, name, f"must be positive, got {getattr(self, name)}")
+        for name in ("gamma", "lam"):
+            require(0.0 < getattr(self, name) <= 1.0, name, f"must lie in (0, 1], got {getattr(self, name)}")
+        for name in ("actor_hidden_dims", "critic_hidden_dims", "design_encoder_dims"):
+            dims = getattr(self, name)
+            require(
+                len(dims) > 0 and all(d >= 1 for d in dims), name, f"must be positive layer sizes, got {dims}"
+            )
+
+
+@dataclass
+class EnvCfg:
+    """Batched simulation: how many environments, on how many threads, at which rates."""
+
+    num_envs: int = 4000  # N_env
+    num_threads: int = 0  # MuJoCo rollout threads; 0 = every core
+    decimation: int = 4  # physics steps per policy step
+    episode_length_s: float = 5.0
+
+    def __post_init__(self) -> None:
+        require(self.num_envs >= 1, "num_envs", f"must be at least 1, got {self.num_envs}")
+        require(
+            self.num_threads >= 0, "num_threads", f"must be 0 (all cores) or more, got {self.num_threads}"
+        )
+        require(self.decimation >= 1, "decimation", f"must be at least 1, got {self.decimation}")
+        require(
+            self.episode_length_s > 0, "episode_length_s", f"must be positive, got {self.episode_length_s}"
+        )
+
+
+@dataclass
+class RunCfg:
+    """Everything a run needs; saved as config.yaml in the run folder, from which the run can be repeated."""
+
+    task: str = "chinup"
+    seed: int = 0
+    device: str = "cpu"
+    design: DesignCfg = field(default_factory=DesignCfg)
+    cmaes: CmaesCfg = field(default_factory=CmaesCfg)
+    codesign: CodesignCfg = field(default_factory=CodesignCfg)
+    ppo: PpoCfg = field(default_factory=PpoCfg)
+    env: EnvCfg = field(default_factory=EnvCfg)
+    task_cfg: Any = None  # the task's own dataclass (rewards, start state, ...), typed by the task registry
+
+    def __post_init__(self) -> None:
+        require(
+            self.env.num_envs % self.cmaes.population_size == 0,
+            "env.num_envs",
+            f"{self.env.num_envs} must be a multiple of cmaes.population_size "
+            f"({self.cmaes.population_size}) so "
+            "that every design runs N_exp = N_env / N_pop environments",
+        )
+        require(
+            self.device == "cpu" or self.device.startswith("cuda"),
+            "device",
+            f"must be 'cpu' or 'cuda[:N]', got '{self.device}'",
+        )

@@ -1,0 +1,1 @@
+"""Robots shipped with eacorl: each folder holds an MJCF model and its design map."""

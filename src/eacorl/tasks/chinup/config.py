@@ -1,0 +1,82 @@
+"""Configuration of the RH5 chin-up task (SPEC.md section 4)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from typing import Literal
+
+from eacorl.config.schema import require
+
+
+@dataclass
+class ChinupRewardWeights:
+    """Weights w_i of R_t = sum_i w_i r_i; the defaults are the original's."""
+
+    chin_up: float = 30.0
+    hollow_cylinder: float = -2.0
+    base_position: float = -2.0
+    joint_regularisation: float = -5.0
+    orientation: float = -5.0
+    torque: float = -1e-5
+    joint_acceleration: float = -1e-5
+    action_rate: float = -1e-3
+    joint_position_limit: float = -2.0
+    joint_velocity_limit: float = -2.0
+    joint_torque_limit: float = -2.0
+
+    def names(self) -> tuple[str, ...]:
+        return tuple(f.name for f in fields(self))
+
+
+@dataclass
+class ChinupCfg:
+    grip: Literal["weld", "ring"] = (
+        "weld"  # weld: the sliding-hinge grip; ring: the original's collision ring
+    )
+    rewards: ChinupRewardWeights = field(default_factory=ChinupRewardWeights)
+    goal_above_bar: float = 0.15  # m: the head's goal p_goal lies this far above the bar axis
+    init_joint_noise: float = 0.05  # rad: uniform noise on the design joints at reset
+    soft_torque_limit: float = 0.9  # the torque-limit term fires above this fraction of tau_max(d)
+    action_scale: float = 0.5  # rad: q* = q_home + action_scale * a_pos
+    velocity_scale: float = 2.0  # rad/s: qd* = velocity_scale * a_vel
+    clip_actions: float = 10.0  # raw policy actions are clipped to +-clip_actions
+    # legged_gym (the original's code base) multiplies every weight by the policy step dt; keep that scale.
+    scale_rewards_by_dt: bool = True
+    fall_height: float = 0.3  # m: terminate when the base drops this far below its start height
+    hand_off_bar: float = 0.1  # m: terminate when a grip site is this far from the bar axis
+    feet_off_floor: float = 0.02  # m: a foot has left the floor when its sole site is this high
+    # Left/right joint pairs and mirror sign s: a mirror-symmetric posture has q_left = s * q_right.
+    mirror_pairs: tuple[tuple[str, str, float], ...] = (
+        ("LLHip3", "LRHip3", 1.0),
+        ("LLKnee", "LRKnee", 1.0),
+        ("ALShoulder1", "ARShoulder1", 1.0),
+        ("ALShoulder2", "ARShoulder2", 1.0),
+        ("ALShoulder3", "ARShoulder3", 1.0),
+        ("ALElbow", "ARElbow", 1.0),
+        ("ALWristPitch", "ARWristPitch", -1.0),
+        ("ALWristYaw", "ARWristYaw", 1.0),
+    )
+
+    def __post_init__(self) -> None:
+        require(
+            self.goal_above_bar >= 0, "goal_above_bar", f"must be non-negative, got {self.goal_above_bar}"
+        )
+        require(
+            self.init_joint_noise >= 0,
+            "init_joint_noise",
+            f"must be non-negative, got {self.init_joint_noise}",
+        )
+        require(
+            0 < self.soft_torque_limit <= 1,
+            "soft_torque_limit",
+            f"must lie in (0, 1], got {self.soft_torque_limit}",
+        )
+        for name in ("action_scale", "velocity_scale", "clip_actions", "fall_height", "hand_off_bar"):
+            require(getattr(self, name) > 0, name, f"must be positive, got {getattr(self, name)}")
+        require(self.feet_off_floor >= 0, "feet_off_floor", f"must be non-negative, got {self.feet_off_floor}")
+        for pair in self.mirror_pairs:
+            require(
+                len(pair) == 3 and pair[2] in (1.0, -1.0),
+                "mirror_pairs",
+                f"each pair is [left, right, sign] with sign 1 or -1, got {pair}",
+            )

@@ -1,0 +1,72 @@
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from eacorl.cli.main import main
+
+
+def _row(out: str, joint: str) -> list[str]:
+    return next(line for line in out.splitlines() if f" {joint} " in line).split()
+
+
+def test_gears_prints_hardware_units_and_limits(capsys):
+    assert main(["gears", "--design", "2,1.5,0.5,4"]) == 0
+    out = capsys.readouterr().out
+    # Rotational ratios are multiplied, screw pitches divided; torque x d, velocity / d.
+    shoulder = _row(out, "ALShoulder1")
+    assert shoulder[:5] == ["shoulder", "shoulder", "1.5", "1:100", "1:150"]
+    assert shoulder[-6:] == ["157", "->", "235.5", "3.6", "->", "2.4"]
+    knee = _row(out, "LLKnee")
+    assert knee[:6] == ["knee", "leg", "2", "10", "mm", "5"]
+    assert knee[-6:] == ["325", "->", "650", "2.247", "->", "1.1235"]
+    elbow = _row(out, "ARElbow")
+    assert elbow[-6:] == ["110.13", "->", "55.065", "7.075", "->", "14.15"]
+    wrist = _row(out, "ALWristPitch")
+    assert "0.25" in wrist and "mm" in wrist
+
+
+def test_gears_accepts_named_factors(capsys):
+    assert main(["gears", "--design", "wrist=4,elbow=0.5,shoulder=1.5,leg=2"]) == 0
+    assert _row(capsys.readouterr().out, "ARElbow")[-6:-3] == ["110.13", "->", "55.065"]
+
+
+@pytest.mark.parametrize(
+    ("design", "message"),
+    [
+        ("2,1.5,1", "needs 4 comma-separated factors"),
+        ("2,1.5,1,4.5", "'wrist' = 4.5 is outside its bounds"),
+        ("0.2,1,1,1", "'leg' = 0.2 is outside its bounds"),
+        ("2,fast,1,1", "'shoulder' = 'fast' is not a number"),
+        ("leg=1,arm=1,elbow=1,wrist=1", "unknown design group 'arm'"),
+    ],
+)
+def test_gears_rejects_bad_designs(capsys, design, message):
+    assert main(["gears", "--design", design]) == 2
+    captured = capsys.readouterr()
+    assert message in captured.err
+    assert captured.out == ""
+
+
+def test_every_subcommand_has_help():
+    for command in ("codesign", "resume", "config", "gears"):
+        done = subprocess.run(
+            [sys.executable, "-m", "eacorl.cli.main", command, "--help"],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert done.returncode == 0, done.stderr
+        assert "usage: eacorl" in done.stdout
+
+
+def test_config_prints_resolved_yaml_with_overrides(capsys):
+    assert (
+        main(["config", "--task", "chinup", "--preset", "paper", "--seed", "3", "cmaes.generations=7"]) == 0
+    )
+    out = capsys.readouterr().out
+    assert "seed: 3" in out and "generations: 7" in out and "num_envs: 4000" in out
+    assert main(["config", "--task", "chinup", "cmaes.population_size=0"]) == 2
+    assert "cmaes.population_size: must be at least 2" in capsys.readouterr().err

@@ -1,0 +1,94 @@
+from __future__ import annotations
+
+import pytest
+
+from eacorl.config import ConfigError, config_to_yaml, load_config, load_run_config, save_config
+
+
+def test_paper_preset_is_the_spec_table_exactly():
+    cfg = load_config("chinup", "paper")
+    assert cfg.cmaes.population_size == 50
+    assert cfg.cmaes.generations == 50
+    assert cfg.cmaes.initial_mean == 0.2
+    assert cfg.cmaes.initial_sigma == 0.3
+    assert cfg.cmaes.parents == 10
+    assert cfg.design.bounds == (0.5, 4.0)
+    assert cfg.env.num_envs == 4000
+    assert cfg.env.num_envs // cfg.cmaes.population_size == 80
+    assert cfg.codesign.adaptation_iterations == 2500
+    assert cfg.codesign.base_iterations == 5000
+    assert cfg.codesign.adaptation_learning_rate == 1e-5
+
+
+def test_quick_preset_is_smaller_but_the_same_method():
+    quick, paper = load_config("chinup", "quick"), load_config("chinup", "paper")
+    assert quick.env.num_envs < paper.env.num_envs
+    assert quick.env.num_envs % quick.cmaes.population_size == 0
+    assert quick.codesign.method == paper.codesign.method == "ea-corl"
+
+
+def test_overrides_apply_with_types():
+    cfg = load_config(
+        "chinup",
+        "quick",
+        overrides=[
+            "cmaes.generations=3",
+            "ppo.learning_rate=3e-4",
+            "ppo.actor_hidden_dims=[32,32]",
+            "task_cfg.rewards.chin_up=10",
+        ],
+    )
+    assert cfg.cmaes.generations == 3
+    assert cfg.ppo.learning_rate == 3e-4
+    assert cfg.ppo.actor_hidden_dims == (32, 32)
+    assert cfg.task_cfg.rewards.chin_up == 10.0
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("cmaes.popsize=8", "cmaes.popsize: unknown field; allowed fields: population_size"),
+        (
+            "codesign.method=random",
+            "codesign.method: 'random' is not allowed; allowed values: ea-corl, pt-ft, fixed",
+        ),
+        ("cmaes.generations=two", "cmaes.generations: expected an integer"),
+        ("cmaes.parents=100", "cmaes.parents: must be between 1 and population_size"),
+        ("cmaes.initial_mean=1.2", r"cmaes.initial_mean: is normalised, must lie in \[0, 1\]"),
+        ("env.num_envs=65", "env.num_envs: 65 must be a multiple of cmaes.population_size"),
+        ("design.bounds=[4, 0.5]", "design.bounds: need 0 < lower < upper"),
+        ("task_cfg.rewards.chinup=1", "task_cfg.rewards.chinup: unknown field"),
+        ("ppo.gamma=1.5", r"ppo.gamma: must lie in \(0, 1\]"),
+        ("cmaes", "must look like section.field=value"),
+    ],
+)
+def test_bad_values_name_the_field_and_what_is_allowed(override, message):
+    with pytest.raises(ConfigError, match=message):
+        load_config("chinup", "quick", overrides=[override])
+
+
+def test_unknown_task_and_preset():
+    with pytest.raises(ConfigError, match="unknown task 'walk'"):
+        load_config("walk")
+    with pytest.raises(
+        ConfigError, match=r"unknown preset 'huge' for task 'chinup'; allowed: \['paper', 'quick'\]"
+    ):
+        load_config("chinup", "huge")
+
+
+def test_saved_config_repeats_the_run(tmp_path):
+    cfg = load_config("chinup", "quick", overrides=["seed=7", "cmaes.generations=3"])
+    save_config(cfg, tmp_path / "config.yaml")
+    again = load_run_config(tmp_path / "config.yaml")
+    assert again == cfg
+    assert config_to_yaml(again) == (tmp_path / "config.yaml").read_text()
+
+
+def test_config_file_layers_over_preset(tmp_path):
+    path = tmp_path / "mine.yaml"
+    path.write_text("cmaes:\n  generations: 5\nseed: 3\n")
+    cfg = load_config("chinup", "quick", config_file=path, overrides=["seed=4"])
+    assert (cfg.cmaes.generations, cfg.seed, cfg.cmaes.population_size) == (5, 4, 8)
+    path.write_text("- not a mapping\n")
+    with pytest.raises(ConfigError, match="must be a mapping"):
+        load_config("chinup", "quick", config_file=path)

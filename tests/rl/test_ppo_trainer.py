@@ -1,0 +1,221 @@
+"""PpoTrainer on a tiny real vectorised env whose optimal action depends on the design."""
+
+from __future__ import annotations
+
+import copy
+import glob
+from dataclasses import dataclass
+
+import numpy as np
+import onnx
+import pytest
+import torch
+from onnx.reference import ReferenceEvaluator
+from rsl_rl.env import VecEnv
+from tensordict import TensorDict
+
+from eacorl.codesign.trainer import Policy
+from eacorl.rl.ppo_trainer import PpoTrainer, runner_cfg
+
+
+class GearedReachEnv(VecEnv):
+    """Batched 1-D reach: x' = x + d * clip(a, -1, 1), reward -(x' - goal)^2.
+
+    The design factor d is the gear: the best action is -(x - goal) / d, so no design-blind policy is
+    optimal for two designs at once. Follows the env contract: obs groups "policy" ([x - goal, x]),
+    "design" ([d]) and "privileged" ([d * (x - goal)]); extras "time_outs", "log" and, on done steps,
+    "episode_success" (|x - goal| < 0.1 at the end).
+    """
+
+    def __init__(self, num_envs: int = 64, max_episode_length: int = 10) -> None:
+        self.num_envs = num_envs
+        self.num_actions = 1
+        self.max_episode_length = max_episode_length
+        self.device = "cpu"
+        self.cfg = {"name": "geared_reach"}
+        self.episode_length_buf = torch.zeros(num_envs, dtype=torch.long)
+        self.x = torch.zeros(num_envs)
+        self.goal = torch.zeros(num_envs)
+        self.design = torch.ones(num_envs, 1)
+        self.design_index = np.zeros(num_envs, dtype=int)
+        self.generator = torch.Generator().manual_seed(0)
+
+    def seed(self, seed: int) -> None:
+        self.generator.manual_seed(seed)
+
+    def set_designs(self, designs: np.ndarray) -> None:
+        designs = np.asarray(designs, dtype=np.float32)
+        self.design_index = np.arange(self.num_envs) // (self.num_envs // len(designs))
+        self.design = torch.as_tensor(designs[self.design_index])
+        self.reset()
+
+    def reset(self) -> TensorDict:
+        self._reset(torch.ones(self.num_envs, dtype=torch.bool))
+        return self.get_observations()
+
+    def _reset(self, ids: torch.Tensor) -> None:
+        n = int(ids.sum())
+        self.x[ids] = torch.rand(n, generator=self.generator) * 4.0 - 2.0
+        self.goal[ids] = torch.rand(n, generator=self.generator) * 2.0 - 1.0
+        self.episode_length_buf[ids] = 0
+
+    def get_observations(self) -> TensorDict:
+        error = (self.x - self.goal).unsqueeze(1)
+        return TensorDict(
+            {"policy": torch.cat([error, self.x.unsqueeze(1)], 1), "design": self.design.clone(),
+             "privileged": self.design * error},
+            batch_size=[self.num_envs],
+        )  # fmt: skip
+
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        # In place: rsl_rl steps under torch.inference_mode(), and a buffer re-created there could not be
+        # updated in place by a later reset() outside it.
+        self.x += self.design[:, 0] * actions[:, 0].clamp(-1.0, 1.0)
+        error = self.x - self.goal
+        rewards = -error.square()
+        self.episode_length_buf += 1
+        dones = self.episode_length_buf >= self.max_episode_length
+        extras = {"time_outs": dones.clone(), "log": {"/reach/abs_error": error.abs().mean()}}
+        if dones.any():
+            extras["episode_success"] = dones & (error.abs() < 0.1)
+            self._reset(dones)
+        return self.get_observations(), rewards, dones, extras
+
+
+@dataclass
+class PpoCfg:
+    num_steps_per_env: int = 20
+    learning_rate: float = 3e-3
+    schedule: str = "adaptive"
+    desired_kl: float = 0.01
+    num_learning_epochs: int = 4
+    num_mini_batches: int = 4
+    clip_param: float = 0.2
+    gamma: float = 0.9
+    lam: float = 0.95
+    entropy_coef: float = 0.0
+    value_loss_coef: float = 1.0
+    max_grad_norm: float = 1.0
+    init_noise_std: float = 0.5
+    actor_hidden_dims: tuple[int, ...] = (32, 32)
+    critic_hidden_dims: tuple[int, ...] = (32, 32)
+    design_encoder_dims: tuple[int, ...] = (16,)
+    design_latent_dim: int = 4
+    activation: str = "elu"
+    empirical_normalization: bool = True
+
+
+DESIGNS = np.array([[0.5], [2.0]])
+
+
+@pytest.fixture(scope="module")
+def trainer() -> PpoTrainer:
+    return PpoTrainer(GearedReachEnv(), PpoCfg(), log_dir=None, seed=1)
+
+
+@pytest.fixture(scope="module")
+def base(trainer: PpoTrainer):
+    return trainer.train(None, DESIGNS, iterations=40, learning_rate=3e-3, seed=0)
+
+
+def _same_state(a: Policy, b: Policy) -> bool:
+    sa, sb = a.state["actor_state_dict"], b.state["actor_state_dict"]
+    return a.state["iter"] == b.state["iter"] and all(torch.equal(sa[k], sb[k]) for k in sa)
+
+
+def test_runner_cfg_maps_fields():
+    cfg = runner_cfg(PpoCfg())
+    assert cfg["algorithm"]["schedule"] == "adaptive" and cfg["num_steps_per_env"] == 20
+    assert cfg["actor"]["distribution_cfg"]["init_std"] == 0.5
+    assert cfg["critic"]["hidden_dims"] == [32, 32] and cfg["actor"]["obs_normalization"] is True
+    assert runner_cfg(vars(PpoCfg())) == cfg  # a plain mapping with the same fields works too
+
+
+def test_training_improves_reward(trainer: PpoTrainer, base):
+    curve = base.iteration_rewards
+    assert curve.shape == (40,) and not np.isnan(curve).any()  # episodes (10 steps) end every iteration
+    assert curve[-5:].mean() > curve[:5].mean() + 0.5
+    assert base.env_steps == 64 * 20 * 40
+    assert base.policy.state["iter"] == 40
+    # Base training follows the cfg's adaptive schedule, which moves the learning rate.
+    assert base.policy.state["optimizer_state_dict"]["param_groups"][0]["lr"] != 3e-3
+    assert trainer.runner.alg.critic.obs_groups == ["policy", "privileged"]
+
+
+def test_evaluate_per_design(trainer: PpoTrainer, base):
+    fresh = trainer.train(None, DESIGNS, iterations=0, learning_rate=3e-3, seed=0).policy
+    before, after = trainer.evaluate(fresh, DESIGNS, seed=0), trainer.evaluate(base.policy, DESIGNS, seed=0)
+    assert after.reward.shape == after.success.shape == (2,)
+    assert after.env_steps == 64 * 10
+    assert (after.reward > before.reward).all()
+    assert (
+        (after.success >= 0) & (after.success <= 1)
+    ).all() and after.success.mean() > before.success.mean()
+    # Deterministic: same policy, same designs, same numbers.
+    np.testing.assert_array_equal(trainer.evaluate(base.policy, DESIGNS, seed=0).reward, after.reward)
+    # Per-design averaging follows design_index: the stronger gear (2.0) reaches better, in either order.
+    swapped = trainer.evaluate(base.policy, DESIGNS[::-1], seed=0)
+    assert after.reward[1] > after.reward[0] and swapped.reward[0] > swapped.reward[1]
+
+
+def test_snapshot_is_independent_and_training_reproducible(trainer: PpoTrainer, base):
+    kept = copy.deepcopy(base.policy)
+    first = trainer.train(base.policy, DESIGNS, iterations=3, learning_rate=1e-3, seed=0)
+    second = trainer.train(base.policy, DESIGNS, iterations=3, learning_rate=1e-3, seed=0)
+    assert _same_state(base.policy, kept)
+    assert _same_state(first.policy, second.policy)
+    np.testing.assert_array_equal(first.iteration_rewards, second.iteration_rewards)
+    assert not _same_state(first.policy, base.policy) and first.policy.state["iter"] == 43
+
+
+def test_fixed_learning_rate_is_honoured(trainer: PpoTrainer, base):
+    # The cfg's schedule is adaptive, and a large KL-unaware step would move it: adaptation must not.
+    result = trainer.train(base.policy, DESIGNS, iterations=3, learning_rate=0.05, seed=0)
+    assert result.policy.state["optimizer_state_dict"]["param_groups"][0]["lr"] == 0.05
+    assert trainer.runner.alg.learning_rate == 0.05
+
+
+def test_save_load_round_trip(trainer: PpoTrainer, base, tmp_path):
+    path = tmp_path / "pi.pt"
+    trainer.save(base.policy, str(path))
+    assert not (tmp_path / "pi.pt.tmp").exists()
+    loaded = trainer.load(str(path))
+    assert _same_state(loaded, base.policy)
+    np.testing.assert_array_equal(
+        trainer.evaluate(loaded, DESIGNS, seed=0).reward,
+        trainer.evaluate(base.policy, DESIGNS, seed=0).reward,
+    )
+
+
+def test_onnx_export_matches_torch(trainer: PpoTrainer, base, tmp_path):
+    path = tmp_path / "policy.onnx"
+    trainer.export(base.policy, str(path))
+    model = onnx.load(str(path))
+    onnx.checker.check_model(model)
+    assert [i.name for i in model.graph.input] == ["obs", "design"]
+    assert [o.name for o in model.graph.output] == ["actions"]
+    actor = trainer.runner.get_inference_policy()
+    evaluator = ReferenceEvaluator(model)
+    outputs = []
+    for design in (0.5, 2.0):
+        obs = TensorDict(
+            {"policy": torch.tensor([[0.7, 0.3]]), "design": torch.tensor([[design]])}, batch_size=[1]
+        )
+        with torch.inference_mode():
+            expected = actor(obs).numpy()
+        (actions,) = evaluator.run(None, {"obs": obs["policy"].numpy(), "design": obs["design"].numpy()})
+        np.testing.assert_allclose(actions, expected, rtol=1e-5, atol=1e-6)
+        outputs.append(actions)
+    assert not np.allclose(*outputs)  # the design encoder is inside the exported graph
+
+
+def test_tensorboard_log_continues_across_calls(tmp_path):
+    logged = PpoTrainer(GearedReachEnv(num_envs=16), PpoCfg(), log_dir=str(tmp_path), seed=0)
+    first = logged.train(None, DESIGNS, iterations=2, learning_rate=1e-3, seed=0)
+    logged.train(first.policy, DESIGNS, iterations=2, learning_rate=1e-3, seed=0)
+    assert glob.glob(str(tmp_path / "events.out.tfevents.*"))
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    events = EventAccumulator(str(tmp_path))
+    events.Reload()
+    assert [e.step for e in events.Scalars("Loss/learning_rate")] == [0, 1, 2, 3]
