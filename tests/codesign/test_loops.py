@@ -1,60 +1,14 @@
-"""The co-design loops against a stand-in trainer whose reward is a known function of the design.
-
-The stand-in lives here, not in the product: its "policy" is a skill level that grows with training, and
-the reward of a design is skill - ||d - d_opt||^2 plus seeded noise, so CMA-ES has a known optimum and the
-policy bookkeeping of each method can be read back from the calls.
-"""
+"""The co-design loops against the stand-in trainer of conftest.py, whose optimum is known."""
 
 from __future__ import annotations
-
-import pickle
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from eacorl.codesign import Evaluation, Policy, RunStore, TrainResult, run_codesign
+from eacorl.codesign import RunStore, run_codesign
 from eacorl.codesign.loop import pretrain_iterations
 from eacorl.config import load_config
 from eacorl.design.design_space import DesignGroup, DesignSpace
-
-OPTIMUM = np.array([2.6, 1.1, 3.3])
-
-
-class QuadraticTrainer:
-    def __init__(self, noise: float = 0.02) -> None:
-        self.noise = noise
-        self.trained_from: list[int | None] = []  # id of the start policy of each train() call
-        self.train_iterations: list[int] = []
-        self.train_rates: list[float] = []
-        self.evaluated: list[tuple[int, np.ndarray, np.ndarray]] = []  # (policy id, designs, reward)
-        self.next_id = 0
-
-    def train(self, policy, designs, iterations, learning_rate, seed) -> TrainResult:
-        self.trained_from.append(None if policy is None else policy.state["id"])
-        self.train_iterations.append(iterations)
-        self.train_rates.append(learning_rate)
-        skill = (0.0 if policy is None else policy.state["skill"]) + 1e-3 * iterations
-        new = Policy({"id": self.next_id, "skill": skill})
-        self.next_id += 1
-        curve = np.full(iterations, skill)
-        return TrainResult(new, curve, env_steps=iterations * 100)
-
-    def evaluate(self, policy, designs, seed) -> Evaluation:
-        rng = np.random.default_rng(seed)
-        reward = policy.state["skill"] - np.sum((designs - OPTIMUM) ** 2, axis=1)
-        reward = reward + self.noise * rng.standard_normal(len(designs))
-        self.evaluated.append((policy.state["id"], designs.copy(), reward))
-        return Evaluation(reward, np.zeros(len(designs)), env_steps=len(designs) * 10)
-
-    def save(self, policy, path) -> None:
-        Path(path).write_bytes(pickle.dumps(policy.state))
-
-    def load(self, path) -> Policy:
-        return Policy(pickle.loads(Path(path).read_bytes()))
-
-    def export(self, policy, path) -> None:
-        Path(path).write_text(f"policy {policy.state['id']}\n")
 
 
 @pytest.fixture
@@ -78,10 +32,12 @@ def _cfg(method: str, generations: int = 30, **extra):
     return load_config("chinup", "quick", overrides=overrides)
 
 
-def test_ea_corl_converges_to_the_optimum_and_reports_the_design_of_j_star(tmp_path, space):
-    trainer = QuadraticTrainer()
+def test_ea_corl_converges_to_the_optimum_and_reports_the_design_of_j_star(
+    tmp_path, space, quadratic_trainer
+):
+    trainer = quadratic_trainer()
     result = run_codesign(_cfg("ea-corl"), space, trainer, RunStore(tmp_path))
-    np.testing.assert_allclose(result.best_design, OPTIMUM, atol=0.15)
+    np.testing.assert_allclose(result.best_design, quadratic_trainer.optimum, atol=0.15)
     # J* is the lowest fitness ever evaluated, and d* is exactly the design that scored it.
     scored = [(-r[k], d[k]) for _, d, r in trainer.evaluated for k in range(len(d))]
     j_star, d_star = min(scored, key=lambda s: s[0])
@@ -93,8 +49,8 @@ def test_ea_corl_converges_to_the_optimum_and_reports_the_design_of_j_star(tmp_p
     np.testing.assert_allclose(list(best["design"].values()), d_star)
 
 
-def test_ea_corl_replaces_pi_star_only_on_improvement(tmp_path, space):
-    trainer = QuadraticTrainer(noise=0.5)  # noisy enough that some generations do not improve on J*
+def test_ea_corl_replaces_pi_star_only_on_improvement(tmp_path, space, quadratic_trainer):
+    trainer = quadratic_trainer(noise=0.5)  # noisy enough that some generations do not improve on J*
     cfg = _cfg("ea-corl", generations=12)
     run_codesign(cfg, space, trainer, RunStore(tmp_path))
     assert trainer.trained_from[0] is None  # generation 1 pre-trains the base policy on D_1
@@ -111,8 +67,8 @@ def test_ea_corl_replaces_pi_star_only_on_improvement(tmp_path, space):
     assert 1 < improvements < 12  # both branches of the update rule ran
 
 
-def test_pt_ft_always_fine_tunes_the_same_frozen_policy(tmp_path, space):
-    trainer = QuadraticTrainer(noise=0.5)
+def test_pt_ft_always_fine_tunes_the_same_frozen_policy(tmp_path, space, quadratic_trainer):
+    trainer = quadratic_trainer(noise=0.5)
     cfg = _cfg("pt-ft", generations=8)
     result = run_codesign(cfg, space, trainer, RunStore(tmp_path))
     chunks = -(-pretrain_iterations(cfg) // cfg.codesign.pretrain_resample_interval)
@@ -124,10 +80,10 @@ def test_pt_ft_always_fine_tunes_the_same_frozen_policy(tmp_path, space):
     assert result.best_fitness == min((-r).min() for _, _, r in trainer.evaluated)
 
 
-def test_methods_get_the_same_budget(tmp_path, space):
+def test_methods_get_the_same_budget(tmp_path, space, quadratic_trainer):
     steps = {}
     for method in ("ea-corl", "pt-ft", "fixed"):
-        trainer = QuadraticTrainer()
+        trainer = quadratic_trainer()
         run_codesign(_cfg(method, generations=5), space, trainer, RunStore(tmp_path / method))
         rows = (tmp_path / method / "generations.csv").read_text().splitlines()
         assert len(rows) == 1 + 5 * 10  # header + one row per evaluated design
@@ -135,8 +91,8 @@ def test_methods_get_the_same_budget(tmp_path, space):
     assert steps["ea-corl"] == steps["pt-ft"] == steps["fixed"]
 
 
-def test_fixed_method_trains_only_the_original_design(tmp_path, space):
-    trainer = QuadraticTrainer()
+def test_fixed_method_trains_only_the_original_design(tmp_path, space, quadratic_trainer):
+    trainer = quadratic_trainer()
     result = run_codesign(_cfg("fixed", generations=3), space, trainer, RunStore(tmp_path))
     for _, designs, _ in trainer.evaluated:
         np.testing.assert_array_equal(designs, np.ones_like(designs))
@@ -144,31 +100,14 @@ def test_fixed_method_trains_only_the_original_design(tmp_path, space):
     assert trainer.trained_from == [None, 0, 1]  # continuous training of one policy
 
 
-class Crash(Exception):
-    pass
-
-
-class CrashingTrainer(QuadraticTrainer):
-    """Dies in the middle of a generation's training, like a `kill -9`."""
-
-    def __init__(self, crash_at_call: int) -> None:
-        super().__init__()
-        self.crash_at_call = crash_at_call
-
-    def train(self, *args, **kwargs):
-        if len(self.trained_from) == self.crash_at_call:
-            raise Crash
-        return super().train(*args, **kwargs)
-
-
 @pytest.mark.parametrize("method", ["ea-corl", "pt-ft"])
-def test_resume_after_a_crash_matches_an_uninterrupted_run(tmp_path, space, method):
+def test_resume_after_a_crash_matches_an_uninterrupted_run(tmp_path, space, method, quadratic_trainer, crash):
     cfg = _cfg(method, generations=6)
-    reference = run_codesign(cfg, space, QuadraticTrainer(), RunStore(tmp_path / "ref"))
-    crashing = CrashingTrainer(crash_at_call=8 if method == "pt-ft" else 4)
-    with pytest.raises(Crash):
+    reference = run_codesign(cfg, space, quadratic_trainer(), RunStore(tmp_path / "ref"))
+    crashing = quadratic_trainer(crash_at_call=8 if method == "pt-ft" else 4)
+    with pytest.raises(crash):
         run_codesign(cfg, space, crashing, RunStore(tmp_path / "run"))
-    resumed = run_codesign(cfg, space, QuadraticTrainer(), RunStore(tmp_path / "run"))
+    resumed = run_codesign(cfg, space, quadratic_trainer(), RunStore(tmp_path / "run"))
     assert resumed.best_fitness == reference.best_fitness
     np.testing.assert_array_equal(resumed.best_design, reference.best_design)
     assert (tmp_path / "run" / "generations.csv").read_text() == (

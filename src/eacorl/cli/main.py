@@ -6,65 +6,117 @@ from __future__ import annotations
 import argparse
 import sys
 
-from eacorl.cli import commands
-from eacorl.config.schema import ConfigError
-from eacorl.design.design_space import DesignError
+from eacorl.play.headless import default_gl_backend
+
+# MuJoCo fixes its OpenGL backend when first imported (the commands import it): without a display, default
+# to offscreen software rendering, so that `eacorl play` and `eacorl compare` render on a headless machine.
+default_gl_backend()
+
+from eacorl.cli import commands, compare_cmd, inspect, play_cmd, report_cmd  # noqa: E402
+from eacorl.config.schema import ConfigError  # noqa: E402
+from eacorl.design.design_space import DesignError  # noqa: E402
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, default_preset: str | None) -> None:
     parser.add_argument("--task", default="chinup", help="task to co-design for (chinup, gearlift)")
-    parser.add_argument("--preset", default=default_preset,
-                        help="named preset of the task's config (chinup: quick, paper; gearlift: default)")
+    parser.add_argument(
+        "--preset",
+        default=default_preset,
+        help="named preset of the task's config (chinup: quick, paper; gearlift: default)",
+    )
     parser.add_argument("--config", dest="config_file", default=None, help="YAML file of config fields")
     parser.add_argument("--seed", type=int, default=None, help="random seed (config: seed)")
-    parser.add_argument("--device", default=None, help="torch device for PPO: cpu or cuda[:N] (config: device)")
-    parser.add_argument("--num_envs", type=int, default=None, help="number of environments (config: env.num_envs)")
-    parser.add_argument("overrides", nargs="*", metavar="section.field=value",
-                        help="config overrides, e.g. cmaes.generations=4 ppo.learning_rate=3e-4")
+    parser.add_argument(
+        "--device", default=None, help="torch device for PPO: cpu or cuda[:N] (config: device)"
+    )
+    parser.add_argument(
+        "--num_envs", type=int, default=None, help="number of environments (config: env.num_envs)"
+    )
+    parser.add_argument(
+        "overrides",
+        nargs="*",
+        metavar="section.field=value",
+        help="config overrides, e.g. cmaes.generations=4 ppo.learning_rate=3e-4",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="eacorl", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="eacorl", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    p = sub.add_parser("codesign", help="run a co-design (EA-CoRL, PT-FT or the fixed-design reference)",
-                       description="Run Algorithm 1 of SPEC.md and write a run folder.")
+    p = sub.add_parser(
+        "codesign",
+        help="run a co-design (EA-CoRL, PT-FT or the fixed-design reference)",
+        description="Run Algorithm 1 of SPEC.md and write a run folder.",
+    )
     add_run_arguments(p, default_preset=None)
-    p.add_argument("--method", default=None, choices=["ea-corl", "pt-ft", "fixed"],
-                   help="co-design method (config: codesign.method)")
+    p.add_argument(
+        "--method",
+        default=None,
+        choices=["ea-corl", "pt-ft", "fixed"],
+        help="co-design method (config: codesign.method)",
+    )
     p.add_argument("--out", default=None, help="run folder (default: runs/<task>_<method>_s<seed>_<time>)")
     p.set_defaults(func=commands.codesign)
 
-    p = sub.add_parser("resume", help="continue a killed run from its last completed generation",
-                       description="Resume RUN from its saved config.yaml and last checkpoint.")
+    p = sub.add_parser(
+        "resume",
+        help="continue a killed run from its last completed generation",
+        description="Resume RUN from its saved config.yaml and last checkpoint.",
+    )
     p.add_argument("run", help="run folder")
     p.set_defaults(func=commands.resume)
 
-    p = sub.add_parser("sweep", help="fitness of a run's best policy over a grid of designs, or a task's oracle",
-                       description="Evaluate RUN's best policy over a grid of two design groups (the others at "
-                                   "the best design), or with --oracle compute a validation task's known optimum.")
+    p = sub.add_parser(
+        "sweep",
+        help="fitness of a run's best policy over a grid of designs, or a task's oracle",
+        description="Evaluate RUN's best policy over a grid of two design groups (the others at "
+        "the best design), or with --oracle compute a validation task's known optimum.",
+    )
     p.add_argument("run", nargs="?", help="run folder (not with --oracle)")
     p.add_argument("--grid", default="all", help="groups to vary: 'a,b', several 'a,b;c,d', or 'all' pairs")
-    p.add_argument("--resolution", type=int, default=None,
-                   help="grid points per group (default: 7 for a run, the oracle's own for --oracle)")
-    p.add_argument("--oracle", action="store_true",
-                   help="compute the task's optimum by its independent method (gearlift) and print it")
+    p.add_argument(
+        "--resolution",
+        type=int,
+        default=None,
+        help="grid points per group (default: 7 for a run, the oracle's own for --oracle)",
+    )
+    p.add_argument(
+        "--oracle",
+        action="store_true",
+        help="compute the task's optimum by its independent method (gearlift) and print it",
+    )
     p.add_argument("--task", default=None, help="task of --oracle (e.g. gearlift)")
     p.add_argument("--preset", default=None, help="preset of --oracle's task config")
     p.set_defaults(func=commands.sweep)
 
-    p = sub.add_parser("config", help="print the resolved config of a task and preset, with overrides",
-                       description="Print the resolved run config as YAML (what config.yaml of a run would hold).")
+    p = sub.add_parser(
+        "config",
+        help="print the resolved config of a task and preset, with overrides",
+        description="Print the resolved run config as YAML (what config.yaml of a run would hold).",
+    )
     add_run_arguments(p, default_preset=None)
     p.set_defaults(func=commands.print_config)
 
-    p = sub.add_parser("gears", help="print a design in hardware units (gear ratios, screw pitches, limits)",
-                       description="Turn gear-ratio factors into hardware values and joint limits.")
-    p.add_argument("--design", required=True,
-                   help="factors, one per group in order (e.g. 2,1,1.5,3) or by name (leg=2,shoulder=1,...)")
+    p = sub.add_parser(
+        "gears",
+        help="print a design in hardware units (gear ratios, screw pitches, limits)",
+        description="Turn gear-ratio factors into hardware values and joint limits.",
+    )
+    p.add_argument(
+        "--design",
+        required=True,
+        help="factors, one per group in order (e.g. 2,1,1.5,3) or by name (leg=2,shoulder=1,...)",
+    )
     p.add_argument("--robot", default="rh5", help="shipped robot name or design map path (default: rh5)")
     p.set_defaults(func=commands.gears)
+
+    inspect.add_parser(sub)
+    compare_cmd.add_parser(sub)
+    report_cmd.add_parser(sub)
+    play_cmd.add_parser(sub)
     return parser
 
 
@@ -75,9 +127,14 @@ def main(argv: list[str] | None = None) -> int:
     except (ConfigError, DesignError) as err:
         print(f"eacorl {args.command}: error: {err}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into `head` and the like
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
-        print(f"eacorl {args.command}: interrupted; completed generations are saved (eacorl resume RUN)",
-              file=sys.stderr)
+        print(
+            f"eacorl {args.command}: interrupted; completed generations are saved (eacorl resume RUN)",
+            file=sys.stderr,
+        )
         return 130
 
 

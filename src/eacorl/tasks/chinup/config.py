@@ -73,7 +73,9 @@ class ChinupCfg:
         )
         for name in ("action_scale", "velocity_scale", "clip_actions", "fall_height", "hand_off_bar"):
             require(getattr(self, name) > 0, name, f"must be positive, got {getattr(self, name)}")
-        require(self.feet_off_floor >= 0, "feet_off_floor", f"must be non-negative, got {self.feet_off_floor}")
+        require(
+            self.feet_off_floor >= 0, "feet_off_floor", f"must be non-negative, got {self.feet_off_floor}"
+        )
         for pair in self.mirror_pairs:
             require(
                 len(pair) == 3 and pair[2] in (1.0, -1.0),

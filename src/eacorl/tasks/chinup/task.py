@@ -4,7 +4,8 @@ The robot starts standing under the bar at keyframe 'home', hands on the bar; th
 `goal_above_bar` above the bar axis. The two terms SPEC.md flags:
 
 - Joint regularisation penalises left/right asymmetry with the mirror sign s of each pair
-  (ChinupCfg.mirror_pairs; for RH5 s = -1 for WristPitch, +1 otherwise): r = sum_pairs 1 - exp(-(q_L - s q_R)^2),
+  (ChinupCfg.mirror_pairs; for RH5 s = -1 for WristPitch, +1 otherwise):
+  r = sum_pairs 1 - exp(-(q_L - s q_R)^2),
   which is 0 for a mirror-symmetric posture and grows towards 1 per pair with the asymmetry. With the
   negative weight that is the intent of the original's sum exp(-(q_i - q_j)^2), whose sign as printed would
   reward asymmetry.
@@ -48,6 +49,7 @@ class ChinupTask:
         self.reward_weights = {name: w * scale for name, w in asdict(cfg.rewards).items()}
         self.action_scale = cfg.action_scale
         self.velocity_scale = cfg.velocity_scale
+        self.clip_actions = cfg.clip_actions
         model = robot.model
         self.root = int(model.joint("root").qposadr[0])
         self.start_height = float(robot.home_qpos[self.root + 2])
@@ -57,7 +59,9 @@ class ChinupTask:
         for left, right, _ in cfg.mirror_pairs:
             for joint in (left, right):
                 if joint not in joints:
-                    raise DesignError(f"chin-up mirror pair joint '{joint}' is not a design joint of the robot")
+                    raise DesignError(
+                        f"chin-up mirror pair joint '{joint}' is not a design joint of the robot"
+                    )
         self.left = np.array([joints.index(p[0]) for p in cfg.mirror_pairs], dtype=int)
         self.right = np.array([joints.index(p[1]) for p in cfg.mirror_pairs], dtype=int)
         self.mirror_sign = np.array([p[2] for p in cfg.mirror_pairs])
@@ -119,7 +123,9 @@ class ChinupTask:
             "torque": np.sum(frame.torque**2, axis=1),
             "joint_acceleration": np.sum(((frame.qd - frame.qd_prev) / frame.dt) ** 2, axis=1),
             "action_rate": np.sum((frame.actions - frame.prev_actions) ** 2, axis=1),
-            "joint_position_limit": np.sum(np.maximum(lo - frame.q, 0.0) + np.maximum(frame.q - hi, 0.0), axis=1),
+            "joint_position_limit": np.sum(
+                np.maximum(lo - frame.q, 0.0) + np.maximum(frame.q - hi, 0.0), axis=1
+            ),
             "joint_velocity_limit": np.sum(np.clip(np.abs(frame.qd) - frame.qd_max, 0.0, 1.0), axis=1),
             "joint_torque_limit": np.sum(np.clip(np.abs(frame.pd_torque) - soft_tau, 0.0, 1.0), axis=1),
         }
@@ -134,7 +140,9 @@ class ChinupTask:
 
     def success(self, frame: Frame) -> np.ndarray:
         sites = frame.site_pos
-        feet_off = (sites[:, _FOOT_L, 2] > self.cfg.feet_off_floor) & (sites[:, _FOOT_R, 2] > self.cfg.feet_off_floor)
+        feet_off = (sites[:, _FOOT_L, 2] > self.cfg.feet_off_floor) & (
+            sites[:, _FOOT_R, 2] > self.cfg.feet_off_floor
+        )
         return feet_off & (sites[:, _HEAD, 2] > self.bar[2])
 
     def episode_metrics(self, frame: Frame) -> dict[str, np.ndarray]:

@@ -1,0 +1,54 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from eacorl.codesign import Policy
+from eacorl.codesign.sweep import FitnessGrid, parse_pairs, sweep_grid
+from eacorl.design.design_space import DesignError, DesignGroup, DesignSpace
+
+
+@pytest.fixture
+def space() -> DesignSpace:
+    return DesignSpace([DesignGroup(n, (n,), 0.5, 4.0) for n in ("leg", "arm", "wrist")])
+
+
+def test_grid_minimum_lies_at_the_known_optimum(tmp_path, space, quadratic_trainer):
+    trainer = quadratic_trainer(noise=0.0)
+    optimum = quadratic_trainer.optimum
+    base = optimum.copy()
+    grid = sweep_grid(
+        trainer,
+        Policy({"id": 0, "skill": 0.0}),
+        space,
+        base,
+        ("leg", "wrist"),
+        resolution=15,
+        batch_size=4,
+        seed=0,
+    )
+    assert grid.fitness.shape == (15, 15)
+    a, b = np.unravel_index(np.argmin(grid.fitness), grid.fitness.shape)
+    spacing = 3.5 / 14
+    assert abs(grid.axes[0][a] - optimum[0]) <= spacing / 2 + 1e-9
+    assert abs(grid.axes[1][b] - optimum[2]) <= spacing / 2 + 1e-9
+    # Every evaluated design held the third group at the base design, and no padding leaked into the grid.
+    evaluated = np.concatenate([d for _, d, _ in trainer.evaluated])
+    np.testing.assert_allclose(evaluated[:, 1], base[1])
+    expected = np.sum(
+        (np.stack(np.meshgrid(grid.axes[0], grid.axes[1], indexing="ij"), -1) - optimum[[0, 2]]) ** 2, axis=-1
+    )
+    np.testing.assert_allclose(grid.fitness, expected)
+    grid.save(tmp_path / "g.npz")
+    again = FitnessGrid.load(tmp_path / "g.npz")
+    assert again.groups == ("leg", "wrist")
+    np.testing.assert_array_equal(again.fitness, grid.fitness)
+
+
+def test_parse_pairs(space):
+    assert parse_pairs(space, "all") == [("leg", "arm"), ("leg", "wrist"), ("arm", "wrist")]
+    assert parse_pairs(space, "leg,arm;arm,wrist") == [("leg", "arm"), ("arm", "wrist")]
+    with pytest.raises(DesignError, match="unknown design group 'knee'"):
+        parse_pairs(space, "leg,knee")
+    with pytest.raises(DesignError, match="two different groups"):
+        parse_pairs(space, "leg,leg")

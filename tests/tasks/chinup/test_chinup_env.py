@@ -1,0 +1,114 @@
+"""CodesignVecEnv on the RH5 chin-up: the rsl_rl contract and behaviour on the real model."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import torch
+from tensordict import TensorDict
+
+from eacorl.envs.vec_env import CodesignVecEnv
+
+Build = Callable[..., CodesignVecEnv]
+
+
+def test_vec_env_contract(chinup_env: Build) -> None:
+    env = chinup_env(num_envs=4, designs=2, episode_length_s=0.2)
+    assert (env.num_envs, env.num_actions, env.max_episode_length) == (4, 34, 10)  # 0.2 s / (5 ms * 4)
+    obs = env.get_observations()
+    assert isinstance(obs, TensorDict) and obs.batch_size == torch.Size([4])
+    assert {k: tuple(v.shape) for k, v in obs.items()} == {
+        "policy": (4, 77),
+        "privileged": (4, 30),
+        "design": (4, 4),
+    }
+    assert all(v.dtype == torch.float32 for v in obs.values())
+    assert env.episode_length_buf.dtype == torch.long
+    for t in range(10):
+        obs, rewards, dones, extras = env.step(torch.zeros(4, 34))
+        assert rewards.shape == (4,) and rewards.dtype == torch.float32 and torch.isfinite(rewards).all()
+        assert dones.shape == (4,) and extras["time_outs"].shape == (4,)
+        assert extras["episode_success"].shape == (4,)
+        assert dones.any().item() == (t == 9)
+    assert extras["time_outs"].all() and dones.all()
+    log = extras["log"]
+    assert {
+        "Episode_Reward/chin_up",
+        "Episode_Reward/joint_torque_limit",
+        "Episode_Metric/success_rate",
+        "Episode_Metric/head_above_bar_max",
+        "Metrics/nan_resets",
+    } <= set(log)
+    assert log["Episode_Reward/chin_up"] > 0 and log["Episode_Metric/head_above_bar_max"] < 0
+    assert (env.episode_length_buf == 0).all()  # auto-reset
+
+
+def test_set_designs_expands_to_envs(chinup_env: Build) -> None:
+    env = chinup_env(num_envs=6, designs=3)
+    designs = np.array([[1.0, 2.0, 3.0, 4.0], [0.5, 1.0, 1.0, 1.0], [4.0, 4.0, 4.0, 4.0]])
+    env.set_designs(designs)
+    np.testing.assert_array_equal(env.design_index, [0, 0, 1, 1, 2, 2])
+    np.testing.assert_allclose(env.get_observations()["design"].numpy(), designs[env.design_index])
+    np.testing.assert_allclose(env.sim.tau_max[4, 0], 400.0 * 4)  # BodyPitch at d_leg = 4
+
+
+def test_pd_holds_home_for_one_second(chinup_env: Build) -> None:
+    env = chinup_env(num_envs=2, designs=2)
+    head0 = env.sim.site_pos[:, 0].copy()
+    for _ in range(50):
+        _, _, dones, _ = env.step(torch.zeros(2, 34))
+        assert not dones.any()
+    np.testing.assert_allclose(env.sim.site_pos[:, 0], head0, atol=0.02)
+
+
+def test_scripted_pull_raises_the_head(chinup_env: Build) -> None:
+    """Env 0 flexes both elbows (targets moving to -1.7 rad over 0.8 s); env 1 hangs at home."""
+    env = chinup_env(num_envs=2, designs=2, init_joint_noise=0.0)
+    env.set_designs(np.full((1, 4), 4.0))
+    joints = env.robot.space.joints
+    elbows = [joints.index("ALElbow"), joints.index("ARElbow")]
+    home = env.robot.home_q[elbows]
+    for t in range(50):
+        actions = torch.zeros(2, 34)
+        actions[0, elbows] = torch.tensor(
+            min(1.0, t / 40) * (-1.7 - home) / env.task.action_scale, dtype=torch.float32
+        )
+        env.step(actions)
+    head = env.sim.site_pos[:, 0, 2]
+    assert head[0] > head[1] + 0.05
+    chin_up = env.task.reward_terms(env._frame())["chin_up"]
+    assert chin_up[0] > chin_up[1] + 0.05
+
+
+def test_blow_up_resets_that_env_and_is_counted(chinup_env: Build) -> None:
+    env = chinup_env(num_envs=4, designs=2)
+    env.step(torch.zeros(4, 34))
+    env.sim.qvel[2, 0] = np.nan  # a diverged simulation
+    actions = torch.zeros(4, 34)
+    actions[1] = float("nan")  # and a policy emitting NaN, which must not diverge anything
+    obs, rewards, dones, extras = env.step(actions)
+    np.testing.assert_array_equal(dones.numpy(), [False, False, True, False])
+    assert not extras["time_outs"].any()
+    assert extras["log"]["Metrics/nan_resets"] == 1.0 and env.nan_resets == 1
+    assert rewards[2] == 0.0 and torch.isfinite(rewards).all()
+    assert all(torch.isfinite(v).all() for v in obs.values())
+    assert env.episode_length_buf[2] == 0 and np.isfinite(env.sim.state).all()
+    obs, rewards, dones, extras = env.step(torch.zeros(4, 34))
+    assert not dones.any() and extras["log"]["Metrics/nan_resets"] == 0.0
+
+
+def test_same_seed_same_observations(chinup_env: Build) -> None:
+    actions = torch.from_numpy(np.random.default_rng(3).normal(0, 0.5, (15, 4, 34)).astype(np.float32))
+
+    def run(seed: int) -> torch.Tensor:
+        env = chinup_env(num_envs=4, designs=2, episode_length_s=0.1)  # resets every 5 steps: noise matters
+        env.seed(seed)
+        env.set_designs(np.array([[1.0, 1.0, 1.0, 1.0], [2.0, 3.0, 1.5, 4.0]]))
+        for a in actions:
+            obs, _, _, _ = env.step(a)
+        return obs["policy"]
+
+    first = run(7)
+    assert torch.equal(first, run(7))
+    assert not torch.equal(first, run(8))
