@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import copy
 import glob
-from dataclasses import dataclass
 
 import numpy as np
 import onnx
@@ -15,6 +14,7 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from eacorl.codesign.trainer import Policy
+from eacorl.config.schema import PpoCfg
 from eacorl.rl.ppo_trainer import PpoTrainer, runner_cfg
 
 
@@ -82,27 +82,20 @@ class GearedReachEnv(VecEnv):
         return self.get_observations(), rewards, dones, extras
 
 
-@dataclass
-class PpoCfg:
-    num_steps_per_env: int = 20
-    learning_rate: float = 3e-3
-    schedule: str = "adaptive"
-    desired_kl: float = 0.01
-    num_learning_epochs: int = 4
-    num_mini_batches: int = 4
-    clip_param: float = 0.2
-    gamma: float = 0.9
-    lam: float = 0.95
-    entropy_coef: float = 0.0
-    value_loss_coef: float = 1.0
-    max_grad_norm: float = 1.0
-    init_noise_std: float = 0.5
-    actor_hidden_dims: tuple[int, ...] = (32, 32)
-    critic_hidden_dims: tuple[int, ...] = (32, 32)
-    design_encoder_dims: tuple[int, ...] = (16,)
-    design_latent_dim: int = 4
-    activation: str = "elu"
-    empirical_normalization: bool = True
+def toy_ppo_cfg() -> PpoCfg:
+    """The real PpoCfg, sized for the toy env."""
+    return PpoCfg(
+        num_steps_per_env=20,
+        learning_rate=3e-3,
+        num_learning_epochs=4,
+        gamma=0.9,
+        entropy_coef=0.0,
+        init_noise_std=0.5,
+        actor_hidden_dims=(32, 32),
+        critic_hidden_dims=(32, 32),
+        design_encoder_dims=(16,),
+        design_latent_dim=4,
+    )
 
 
 DESIGNS = np.array([[0.5], [2.0]])
@@ -110,7 +103,7 @@ DESIGNS = np.array([[0.5], [2.0]])
 
 @pytest.fixture(scope="module")
 def trainer() -> PpoTrainer:
-    return PpoTrainer(GearedReachEnv(), PpoCfg(), log_dir=None, seed=1)
+    return PpoTrainer(GearedReachEnv(), toy_ppo_cfg(), log_dir=None, seed=1)
 
 
 @pytest.fixture(scope="module")
@@ -124,11 +117,11 @@ def _same_state(a: Policy, b: Policy) -> bool:
 
 
 def test_runner_cfg_maps_fields():
-    cfg = runner_cfg(PpoCfg())
+    cfg = runner_cfg(toy_ppo_cfg())
     assert cfg["algorithm"]["schedule"] == "adaptive" and cfg["num_steps_per_env"] == 20
     assert cfg["actor"]["distribution_cfg"]["init_std"] == 0.5
     assert cfg["critic"]["hidden_dims"] == [32, 32] and cfg["actor"]["obs_normalization"] is True
-    assert runner_cfg(vars(PpoCfg())) == cfg  # a plain mapping with the same fields works too
+    assert runner_cfg(vars(toy_ppo_cfg())) == cfg  # a plain mapping with the same fields works too
 
 
 def test_training_improves_reward(trainer: PpoTrainer, base):
@@ -210,7 +203,7 @@ def test_onnx_export_matches_torch(trainer: PpoTrainer, base, tmp_path):
 
 
 def test_tensorboard_log_continues_across_calls(tmp_path):
-    logged = PpoTrainer(GearedReachEnv(num_envs=16), PpoCfg(), log_dir=str(tmp_path), seed=0)
+    logged = PpoTrainer(GearedReachEnv(num_envs=16), toy_ppo_cfg(), log_dir=str(tmp_path), seed=0)
     first = logged.train(None, DESIGNS, iterations=2, learning_rate=1e-3, seed=0)
     logged.train(first.policy, DESIGNS, iterations=2, learning_rate=1e-3, seed=0)
     assert glob.glob(str(tmp_path / "events.out.tfevents.*"))

@@ -119,9 +119,12 @@ class PpoCfg:
     design_latent_dim: int = 16
     activation: Literal["elu", "relu", "tanh", "selu", "lrelu"] = "elu"
     empirical_normalization: bool = True
+    # CPU threads of the networks. The MLPs are small: one thread is fastest, and more threads spin against
+    # MuJoCo's rollout threads for the same cores (65 ms against 1.7 ms per update step seen on 2 cores).
+    torch_threads: int = 1
 
     def __post_init__(self) -> None:
-        for name in ("num_steps_per_env", "num_learning_epochs", "num_mini_batches", "design_latent_dim"):
+        for name in ("num_steps_per_env", "torch_threads", "num_learning_epochs", "num_mini_batches", "design_latent_dim"):
             require(getattr(self, name) >= 1, name, f"must be at least 1, got {getattr(self, name)}")
         for name in ("learning_rate", "desired_kl", "clip_param", "max_grad_norm", "init_noise_std"):
             require(getattr(self, name) > 0, name, f"must be positive, got {getattr(self, name)}")

@@ -11,11 +11,15 @@ import contextlib
 import copy
 import dataclasses
 import io
+import logging
 import os
+import tempfile
+import warnings
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+import onnx
 import torch
 from rsl_rl.env import VecEnv
 from rsl_rl.runners import OnPolicyRunner
@@ -122,10 +126,13 @@ class _EpisodeReturnLogger(Logger):
             seconds = kwargs["collect_time"] + kwargs["learn_time"]
             steps_per_s = self.cfg["num_steps_per_env"] * self.num_envs / max(seconds, 1e-9)
             recent = np.array(self.iteration_rewards[-self.print_every :])
-            mean = np.nanmean(recent) if np.isfinite(recent).any() else float("nan")
+            ended = np.isfinite(recent)
+            returns = "no episode ended yet"
+            if ended.any():
+                returns = f"mean episode return {recent[ended].mean():.3f}"
             print(
-                f"  PPO iteration {done}/{kwargs['total_it'] - kwargs['start_it']}: mean episode return "
-                f"{mean:.3f}, {steps_per_s:,.0f} env steps/s",
+                f"  PPO iteration {done}/{kwargs['total_it'] - kwargs['start_it']}: {returns}, "
+                f"{steps_per_s:,.0f} env steps/s",
                 flush=True,
             )
 
@@ -152,6 +159,8 @@ class PpoTrainer:
         cfg = runner_cfg(ppo_cfg)
         if "privileged" in env.get_observations():
             cfg["obs_groups"]["critic"].append("privileged")
+        if torch.device(device).type == "cpu":
+            torch.set_num_threads(ppo_cfg.torch_threads)
         torch.manual_seed(seed)  # fresh networks are a function of the seed
         self.runner = OnPolicyRunner(env, cfg, log_dir, device)
         runner = self.runner
@@ -240,10 +249,23 @@ class PpoTrainer:
         )
 
     def export(self, policy: Policy, path: str) -> None:
-        """ONNX file with inputs "obs" [1, P] (normaliser inside) and "design" [1, G], output "actions"."""
+        """ONNX file with inputs "obs" [1, P] (normaliser inside) and "design" [1, G], output "actions".
+
+        rsl_rl's exporter writes the graph and, with torch's exporter, a separate weights file, straight to
+        their final names; export into a scratch folder and write one self-contained file atomically.
+        """
         self._restore(policy)
-        path = os.path.abspath(path)
-        self.runner.export_policy_to_onnx(os.path.dirname(path), os.path.basename(path))
+        with tempfile.TemporaryDirectory() as scratch, warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            onnx_logger = logging.getLogger("torch.onnx")
+            level = onnx_logger.level
+            onnx_logger.setLevel(logging.ERROR)  # "torchvision is not installed" lines: not needed here
+            try:
+                self.runner.export_policy_to_onnx(scratch, "policy.onnx")
+            finally:
+                onnx_logger.setLevel(level)
+            model = onnx.load(os.path.join(scratch, "policy.onnx"))
+        atomic_write(path, lambda f: f.write(model.SerializeToString()))
 
     def save(self, policy: Policy, path: str) -> None:
         atomic_write(path, lambda f: torch.save(policy.state, f))
