@@ -127,7 +127,7 @@ class _EpisodeReturnLogger(Logger):
             steps_per_s = self.cfg["num_steps_per_env"] * self.num_envs / max(seconds, 1e-9)
             recent = np.array(self.iteration_rewards[-self.print_every :])
             ended = np.isfinite(recent)
-            returns = "no episode ended yet"
+            returns = "no episode ended in these iterations"
             if ended.any():
                 returns = f"mean episode return {recent[ended].mean():.3f}"
             print(
