@@ -70,7 +70,7 @@ def resume(args: argparse.Namespace) -> int:
 
 
 def _run(cfg: RunCfg, out: Path) -> int:
-    from eacorl.codesign.loop import run_codesign
+    from eacorl.codesign.loop import Progress, run_codesign
     from eacorl.codesign.run_store import RunStore
     from eacorl.rl.ppo_trainer import PpoTrainer
     from eacorl.tasks import env_factory
@@ -93,11 +93,12 @@ def _run(cfg: RunCfg, out: Path) -> int:
         flush=True,
     )
 
-    def report(p) -> None:
+    def report(p: Progress) -> None:
         label = "pre-training" if p.generation == 0 else f"generation {p.generation}/{p.generations}"
         print(
-            f"[{label}] J* = {p.best_fitness:.3f} (this generation {p.generation_best:.3f}) | "
-            f"{p.env_steps:,} env steps | elapsed {_hms(p.elapsed_s)} | left ~{_hms(p.remaining_s)}",
+            f"[{label}] J* = {p.best_fitness:.3f} | this generation's best {p.generation_best:.3f}, "
+            f"success {p.generation_best_success:.0%} | {p.env_steps:,} env steps | "
+            f"elapsed {_hms(p.elapsed_s)} | left ~{_hms(p.remaining_s)}",
             flush=True,
         )
 

@@ -48,9 +48,15 @@ class Progress:
     generations: int
     best_fitness: float
     generation_best: float
+    generation_best_success: float  # the task's success measure of the generation's best design
     elapsed_s: float
     remaining_s: float
     env_steps: int
+
+
+def planned_iterations(cfg: RunCfg) -> int:
+    """PPO iterations of the whole run (the same for every method, see the module docstring)."""
+    return cfg.codesign.base_iterations + (cfg.cmaes.generations - 1) * cfg.codesign.adaptation_iterations
 
 
 def pretrain_iterations(cfg: RunCfg) -> int:
@@ -84,7 +90,7 @@ def run_codesign(
         driver = CmaesDriver(space, cfg.cmaes, cfg.seed) if method != "fixed" else None
     store.write_views(state, _best_json(state, space, cfg))
     started = time.monotonic()
-    done_at_start = state["generation"]
+    iterations_at_start = len(state["curve"])
 
     if method == "pt-ft" and "base" not in policies:
         policies["base"] = _pretrain_universal(cfg, space, trainer, state)
@@ -137,16 +143,19 @@ def run_codesign(
         if improved:
             trainer.export(policies["best"], store.onnx_path)
         if on_progress is not None:
+            # Time left from this session's time per PPO iteration (evaluations included).
             elapsed = time.monotonic() - started
-            per_gen = elapsed / max(1, i - done_at_start)
+            done = len(state["curve"])
+            per_iteration = elapsed / max(1, done - iterations_at_start)
             on_progress(
                 Progress(
                     i,
                     generations,
                     state["best_fitness"],
                     float(fitness[generation_best]),
+                    float(evaluation.success[generation_best]),
                     elapsed,
-                    per_gen * (generations - i),
+                    per_iteration * max(0, planned_iterations(cfg) - done),
                     state["env_steps"],
                 )
             )
