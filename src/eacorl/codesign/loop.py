@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from eacorl.codesign.run_store import RunStore
-from eacorl.codesign.trainer import Policy, PolicyTrainer, TrainResult
+from eacorl.codesign.trainer import Evaluation, Policy, PolicyTrainer, TrainResult
 from eacorl.config.schema import RunCfg
 from eacorl.design.design_space import DesignSpace
 from eacorl.design.hardware import hardware_dict
@@ -120,9 +120,7 @@ def run_codesign(
         fitness = -np.asarray(evaluation.reward, dtype=float)
         if not np.all(np.isfinite(fitness)):
             raise FloatingPointError(f"generation {i}: non-finite fitness {fitness}; the simulation blew up")
-        _record(
-            state, i, phase, designs, fitness, evaluation.success, result, evaluation.env_steps, space, method
-        )
+        _record(state, i, phase, designs, fitness, evaluation, result, space, method)
 
         generation_best = int(np.argmin(fitness))
         improved = fitness[generation_best] < state["best_fitness"]
@@ -192,18 +190,20 @@ def _record(
     phase: str,
     designs: np.ndarray,
     fitness: np.ndarray,
-    success: np.ndarray,
+    evaluation: Evaluation,
     result: TrainResult,
-    eval_steps: int,
     space: DesignSpace,
     method: str,
 ) -> None:
+    """One table row per evaluated design: factors, fitness, success, the task's metrics, env steps so far."""
     _record_curve(state, generation, phase, result)
-    state["env_steps"] += eval_steps
+    state["env_steps"] += evaluation.env_steps
     for k, (design, value) in enumerate(zip(designs, fitness, strict=True)):
         row = {"generation": generation, "method": method, "candidate": k}
         row.update({name: float(v) for name, v in zip(space.names, design, strict=True)})
-        row.update({"fitness": float(value), "success": float(success[k]), "env_steps": state["env_steps"]})
+        row.update({"fitness": float(value), "success": float(evaluation.success[k])})
+        row.update({name: float(values[k]) for name, values in sorted(evaluation.metrics.items())})
+        row["env_steps"] = state["env_steps"]
         state["records"].append(row)
 
 

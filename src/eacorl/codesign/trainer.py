@@ -11,7 +11,7 @@ the fixed reference all use this same evaluation.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -37,6 +37,8 @@ class Evaluation:
     reward: np.ndarray  # [n_designs] mean episode return over the environments that ran each design
     success: np.ndarray  # [n_designs] the task's success measure per design (NaN when the task has none)
     env_steps: int
+    # [n_designs] per named episode metric of the task (e.g. the head's highest point above the bar)
+    metrics: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 class PolicyTrainer(Protocol):

@@ -124,7 +124,13 @@ class PpoCfg:
     torch_threads: int = 1
 
     def __post_init__(self) -> None:
-        for name in ("num_steps_per_env", "torch_threads", "num_learning_epochs", "num_mini_batches", "design_latent_dim"):
+        for name in (
+            "num_steps_per_env",
+            "torch_threads",
+            "num_learning_epochs",
+            "num_mini_batches",
+            "design_latent_dim",
+        ):
             require(getattr(self, name) >= 1, name, f"must be at least 1, got {getattr(self, name)}")
         for name in ("learning_rate", "desired_kl", "clip_param", "max_grad_norm", "init_noise_std"):
             require(getattr(self, name) > 0, name, f"must be positive, got {getattr(self, name)}")

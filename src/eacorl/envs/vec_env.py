@@ -131,6 +131,8 @@ class CodesignVecEnv(VecEnv):
         extras: dict[str, Any] = {
             "time_outs": torch.from_numpy(time_outs).to(self.device),
             "episode_success": self._tensor(self._episode_success.astype(np.float64)),
+            # Per-env episode maxima so far (valid where dones): the per-design figures of an evaluation.
+            "episode_metrics": {name: self._tensor(maxima) for name, maxima in self._episode_max.items()},
             "log": log,
         }
         if len(done_ids):

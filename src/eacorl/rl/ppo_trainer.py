@@ -225,6 +225,7 @@ class PpoTrainer:
         success = torch.full((n,), float("nan"), device=self.device)
         running = torch.ones(n, dtype=torch.bool, device=self.device)
         has_success = False
+        metrics: dict[str, torch.Tensor] = {}
         max_steps = int(torch.as_tensor(self.env.max_episode_length).max())
         steps = 0
         with torch.inference_mode():
@@ -232,10 +233,13 @@ class PpoTrainer:
                 obs, rewards, dones, extras = self.env.step(actor(obs).to(self.env.device))
                 obs, done = obs.to(self.device), dones.to(self.device) > 0
                 returns += rewards.to(self.device) * running
+                first_done = running & done
                 if "episode_success" in extras:
                     has_success = True
-                    first_done = running & done
                     success[first_done] = extras["episode_success"].to(self.device).float()[first_done]
+                for name, value in extras.get("episode_metrics", {}).items():
+                    metrics.setdefault(name, torch.full((n,), float("nan"), device=self.device))
+                    metrics[name][first_done] = value.to(self.device).float()[first_done]
                 running &= ~done
                 steps += 1
         index = np.asarray(self.env.design_index)
@@ -246,6 +250,7 @@ class PpoTrainer:
             if has_success
             else np.full(n_designs, np.nan),
             env_steps=n * steps,
+            metrics={k: _per_design_mean(v.cpu().numpy(), index, n_designs) for k, v in metrics.items()},
         )
 
     def export(self, policy: Policy, path: str) -> None:
