@@ -92,7 +92,8 @@ class BatchedSim:
             state,
             np.zeros((len(env_ids), 1, self.robot.model.nu)),
         )
-        self.site_pos[env_ids] = sensors[:, 0].reshape(len(env_ids), -1, 3)
+        # An explicit site count: reshape(n, -1, 3) cannot infer -1 from an empty array (a task with no sites).
+        self.site_pos[env_ids] = sensors[:, 0].reshape(len(env_ids), len(self.robot.sites), 3)
 
     def step(self, control: np.ndarray) -> None:
         """Hold control [N, nu] for `decimation` physics steps of every environment."""
@@ -108,4 +109,4 @@ class BatchedSim:
             sensordata=self._sensor_out,
         )
         self.state[:] = self._state_out[:, -1]
-        self.site_pos[:] = self._sensor_out[:, -1].reshape(self.num_envs, -1, 3)
+        self.site_pos[:] = self._sensor_out[:, -1].reshape(self.num_envs, len(self.robot.sites), 3)

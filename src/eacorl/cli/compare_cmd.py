@@ -1,0 +1,57 @@
+"""`eacorl compare`: every method x seed of one task and preset, resumable, then sweeps and the report."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from eacorl.cli.commands import _default_preset
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "compare",
+        help="run every method x seed (resumable; optionally on Ray), then sweeps and the report",
+        description="Run each method for seeds 0..N-1 into DIR/<method>/seed_<k>, one after another or as "
+        "Ray tasks; on the same DIR again it skips finished runs and resumes the others (as eacorl resume). "
+        "Then fitness sweeps and a filmstrip of each method's best run, and DIR/report.md.",
+    )
+    p.add_argument("--task", default="chinup", help="task (chinup, gearlift)")
+    p.add_argument(
+        "--methods", default="ea-corl,pt-ft,fixed", help="comma-separated methods (default: all three)"
+    )
+    p.add_argument("--seeds", type=int, default=3, help="seeds per method, 0..N-1 (default: 3)")
+    p.add_argument("--preset", default=None, help="preset of the task's config (default: quick / default)")
+    p.add_argument("--config", dest="config_file", default=None, help="YAML file of config fields")
+    p.add_argument("--out", required=True, help="comparison folder")
+    p.add_argument(
+        "--ray",
+        default=None,
+        metavar="ADDRESS",
+        help="spread the runs over Ray: 'local' (start one here), 'auto' (join the one here) or a cluster "
+        "address; DIR must be on a file system all nodes share",
+    )
+    p.add_argument(
+        "--sweep-resolution",
+        type=int,
+        default=5,
+        help="grid points per group of the heat-map sweeps (default: 5; 0: no sweeps)",
+    )
+    p.add_argument("--no-filmstrip", action="store_true", help="do not render the best runs' filmstrips")
+    p.add_argument(
+        "overrides", nargs="*", metavar="section.field=value", help="config overrides for every run"
+    )
+    p.set_defaults(func=compare)
+
+
+def compare(args: argparse.Namespace) -> int:
+    from eacorl.compare.pipeline import run_compare
+    from eacorl.compare.plan import plan_runs
+
+    # Absolute, because Ray workers do not run in this directory.
+    out = Path(args.out).resolve()
+    methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+    preset = args.preset or _default_preset(args.task)
+    specs = plan_runs(args.task, methods, args.seeds, preset, out, list(args.overrides), args.config_file)
+    run_compare(specs, out, args.ray, args.sweep_resolution, filmstrips=not args.no_filmstrip)
+    return 0

@@ -1,0 +1,1 @@
+"""Method comparisons: every method x seed as resumable run folders, then sweeps and the report."""

@@ -1,0 +1,133 @@
+"""The work of a comparison as jobs, run one after another here or spread over a Ray cluster.
+
+A job is a top-level function and its arguments, so Ray can ship it to a worker as it is. Every job works
+through a run folder, so on a cluster the comparison folder must be on a file system every node shares,
+and eacorl must be installed on every node (the `ray` extra).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from itertools import combinations
+from pathlib import Path
+from typing import Any
+
+from eacorl.cli import commands
+from eacorl.codesign.run_store import RunStore
+from eacorl.compare.plan import RunSpec, Status, run_status
+from eacorl.config.loader import load_run_config, save_config
+from eacorl.config.schema import ConfigError, RunCfg
+from eacorl.design.design_map import design_map_for
+
+
+@dataclass(frozen=True)
+class Job:
+    label: str
+    fn: Callable[..., Any]
+    args: tuple[Any, ...]
+    num_cpus: float
+    num_gpus: float
+
+
+def resources(cfg: RunCfg) -> tuple[float, float]:
+    """(num_cpus, num_gpus) a run of cfg declares to Ray: its MuJoCo threads, and one GPU for cuda."""
+    return float(cfg.env.num_threads or 1), 1.0 if cfg.device.startswith("cuda") else 0.0
+
+
+def run_job(spec: RunSpec) -> Job:
+    cpus, gpus = resources(spec.cfg)
+    return Job(f"{spec.method} seed {spec.seed}", execute_run, (spec,), cpus, gpus)
+
+
+def execute_run(spec: RunSpec) -> Status:
+    """Bring one run to its last generation: start it, or continue it exactly as `eacorl resume` does."""
+    status = run_status(spec)
+    if status == "done":
+        return status
+    if status == "start":
+        # What `eacorl codesign --out` does before training: the run then repeats from config.yaml alone.
+        spec.folder.mkdir(parents=True, exist_ok=True)
+        save_config(spec.cfg, spec.folder / "config.yaml")
+    code = commands.resume(argparse.Namespace(run=str(spec.folder)))
+    if code:
+        raise RuntimeError(f"run '{spec.folder}' exited with code {code}")
+    return status
+
+
+def missing_sweeps(folder: Path) -> list[tuple[str, str]]:
+    """Pairs of design groups that have no sweeps/<a>__<b>.npz yet (none when the space has one group)."""
+    cfg = load_run_config(folder / "config.yaml")
+    space = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model).space
+    store = RunStore(folder)
+    return [pair for pair in combinations(space.names, 2) if not store.sweep_path(pair).exists()]
+
+
+def sweep_job(folder: Path, pairs: list[tuple[str, str]], resolution: int) -> Job:
+    cpus, gpus = resources(load_run_config(folder / "config.yaml"))
+    return Job(f"sweeps of {folder}", execute_sweep, (folder, pairs, resolution), cpus, gpus)
+
+
+def execute_sweep(folder: Path, pairs: list[tuple[str, str]], resolution: int) -> None:
+    """The heat-map sweeps of a finished run, through the same code as `eacorl sweep RUN --grid`."""
+    grid = ";".join(f"{a},{b}" for a, b in pairs)
+    args = argparse.Namespace(
+        run=str(folder), grid=grid, resolution=resolution, oracle=False, task=None, preset=None
+    )
+    code = commands.sweep(args)
+    if code:
+        raise RuntimeError(f"sweeps of '{folder}' exited with code {code}")
+
+
+def run_jobs(jobs: list[Job], ray_address: str | None) -> list[Any]:
+    """Results of the jobs in order: here, one after another, or as Ray tasks when ray_address is given."""
+    if ray_address is None:
+        results = []
+        for n, job in enumerate(jobs, 1):
+            print(f"compare: [{n}/{len(jobs)}] {job.label}", flush=True)
+            results.append(job.fn(*job.args))
+        return results
+    return _run_on_ray(jobs, ray_address)
+
+
+def _run_on_ray(jobs: list[Job], address: str) -> list[Any]:
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("--ray needs Ray: pip install 'eacorl[ray]'") from None
+    started_here = not ray.is_initialized()
+    if started_here:
+        # 'local' starts a Ray instance on this machine, 'auto' joins the one running here, else an address.
+        ray.init(address=address, include_dashboard=False)
+    try:
+        refs = {
+            ray.remote(job.fn).options(num_cpus=job.num_cpus, num_gpus=job.num_gpus).remote(*job.args): n
+            for n, job in enumerate(jobs)
+        }
+        results: list[Any] = [None] * len(jobs)
+        failed: list[str] = []
+        pending = list(refs)
+        started = time.monotonic()
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            n = refs[done[0]]
+            # One failed run must not cost the others: collect every failure and report them together.
+            try:
+                results[n] = ray.get(done[0])
+                outcome = "done"
+            except ray.exceptions.RayError as err:
+                failed.append(f"{jobs[n].label}: {err}")
+                outcome = "FAILED"
+            print(
+                f"compare: {outcome} {jobs[n].label} ({len(jobs) - len(pending)}/{len(jobs)}, "
+                f"{time.monotonic() - started:.0f} s)",
+                flush=True,
+            )
+        if failed:
+            raise RuntimeError("Ray jobs failed:\n" + "\n".join(failed))
+        return results
+    finally:
+        if started_here:
+            ray.shutdown()

@@ -1,0 +1,85 @@
+"""A run's best policy acting on one design, with environment 0's state mirrored into an MjData to draw.
+
+The env is built from the run's own config.yaml with num_envs = population size (the smallest the config
+allows), all of them running the one design; the batched state of environment 0 (mjSTATE_FULLPHYSICS rows
+of BatchedSim.state) is copied into `data` with mj_setState after every policy step.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import io
+import json
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import torch
+
+from eacorl.codesign.run_store import RunStore
+from eacorl.config.loader import load_run_config
+from eacorl.config.schema import ConfigError
+from eacorl.design.design_map import design_map_for
+from eacorl.design.design_space import DesignSpace
+from eacorl.rl.ppo_trainer import PpoTrainer
+from eacorl.tasks import env_factory
+
+_FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
+
+
+class PlaySession:
+    def __init__(self, run: Path, design: np.ndarray | None = None, seed: int | None = None) -> None:
+        cfg = load_run_config(run / "config.yaml")
+        store = RunStore(run)
+        checkpoint = store.latest_checkpoint()
+        if checkpoint is None or not (checkpoint / "best.pt").exists() or not store.best_path.exists():
+            raise ConfigError(f"play: run '{run}' has no completed generation with a best policy yet")
+        self.space: DesignSpace = design_map_for(
+            cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model
+        ).space
+        best = json.loads(store.best_path.read_text())
+        self.is_best = design is None
+        self.design = self.space.from_dict(best["design"]) if design is None else self.space.validate(design)
+        # Playback runs on the CPU whatever the run trained on: one episode needs no GPU.
+        cfg = dataclasses.replace(
+            cfg, device="cpu", env=dataclasses.replace(cfg.env, num_envs=cfg.cmaes.population_size)
+        )
+        design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
+        self.env = env_factory(cfg.task)(cfg, design_map)
+        with contextlib.redirect_stdout(io.StringIO()):  # rsl_rl prints the networks on construction
+            trainer = PpoTrainer(self.env, cfg.ppo, log_dir=None, device="cpu", seed=cfg.seed)
+        policy = trainer.load(checkpoint / "best.pt")
+        # rsl_rl's own loading and inference policy: the deterministic (mean) action, as in evaluation.
+        trainer.runner.alg.load(policy.state, load_cfg=None, strict=True)
+        self.actor = trainer.runner.get_inference_policy("cpu")
+        self.dt = float(self.env.dt)
+        self.episode_steps = int(self.env.max_episode_length)
+        self.env.seed(cfg.seed if seed is None else seed)
+        self.env.set_designs(self.design[None])
+        self.obs = self.env.reset()
+        self.model = self.env.sim.models[int(self.env.design_index[0])]
+        self.data = mujoco.MjData(self.model)
+        self.episode_return = 0.0  # of environment 0's first episode
+        self.success: bool | None = None  # None until that episode ends, or when the task has no success
+        self.episode_done = False
+        self.sync()
+
+    def step(self) -> None:
+        with torch.inference_mode():
+            self.obs, reward, dones, extras = self.env.step(self.actor(self.obs))
+        if not self.episode_done:
+            self.episode_return += float(reward[0])
+            if bool(dones[0]):
+                self.episode_done = True
+                if "episode_success" in extras:
+                    self.success = bool(extras["episode_success"][0] > 0)
+        self.sync()
+
+    def sync(self) -> None:
+        """Copy environment 0's state into `data` and recompute positions for drawing."""
+        mujoco.mj_setState(self.model, self.data, self.env.sim.state[0], _FULL)
+        mujoco.mj_forward(self.model, self.data)
+
+    def design_label(self) -> str:
+        return ", ".join(f"{k}={v:.2f}" for k, v in self.space.as_dict(self.design).items())

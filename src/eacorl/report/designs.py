@@ -1,0 +1,145 @@
+"""Figures and tables of designs: radar chart, fitness heat-maps, gear ratios in hardware units."""
+
+from __future__ import annotations
+
+import math
+from itertools import combinations
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from eacorl.codesign.sweep import FitnessGrid
+from eacorl.design.design_space import DesignSpace
+from eacorl.design.hardware import hardware_values
+from eacorl.report.runs import COLORS, LABELS
+
+MARKERS = {"ea-corl": "*", "pt-ft": "D", "fixed": "s"}
+
+
+def radar_figure(space: DesignSpace, designs: dict[str, np.ndarray], path: Path) -> Path:
+    """Each method's best design against the original (all factors 1), one spoke per design group.
+
+    A radar needs three spokes; with fewer groups the same data is drawn as grouped bars.
+    """
+    entries = [("original (all factors 1)", space.original(), "black", "--")]
+    entries += [(f"{LABELS[m]} best", d, COLORS[m], "-") for m, d in designs.items()]
+    names = list(space.names)
+    top = float(space.upper.max())
+    if len(names) >= 3:
+        fig = Figure(figsize=(6.4, 6.8), layout="constrained")
+        ax = fig.add_subplot(projection="polar")
+        angles = np.linspace(0, 2 * np.pi, len(names), endpoint=False)
+        closed = np.append(angles, angles[0])
+        for label, design, color, style in entries:
+            values = np.append(design, design[0])
+            ax.plot(closed, values, color=color, linestyle=style, linewidth=2, label=label)
+            ax.fill(closed, values, color=color, alpha=0.08)
+        ax.set_xticks(angles, [f"{n}" for n in names], fontsize=11)
+        ax.set_ylim(0, top)
+        ax.set_rlabel_position(90 / len(names))
+        ax.set_title(
+            f"Best designs: gear-ratio factor d per group (radius; bounds {space.lower.min():g}–{top:g})",
+            pad=14,
+        )
+        fig.legend(loc="outside lower center", ncol=len(entries), fontsize=9)
+    else:
+        fig = Figure(figsize=(6.4, 4.4), layout="constrained")
+        ax = fig.subplots()
+        width = 0.8 / len(entries)
+        x = np.arange(len(names))
+        for n, (label, design, color, _) in enumerate(entries):
+            ax.bar(x + (n - (len(entries) - 1) / 2) * width, design, width, color=color, label=label)
+        ax.set_xticks(x, names)
+        ax.set_ylabel("gear-ratio factor d (1 = original)")
+        ax.set_xlabel("design group")
+        ax.set_ylim(0, top)
+        ax.set_title("Best designs: gear-ratio factor per group")
+        ax.legend(fontsize=9)
+    fig.savefig(path, dpi=120)
+    return path
+
+
+def heatmap_figure(
+    method: str, grids: list[FitnessGrid], space: DesignSpace, designs: dict[str, np.ndarray], path: Path
+) -> Path:
+    """Fitness of `method`'s best policy over each swept pair of groups, every method's best design marked.
+
+    The groups not on a map's axes are held at the sweep's base design (the method's best).
+    """
+    # In the order of the design space's pairs (leg x shoulder, leg x elbow, ...), not of the file names.
+    order = {pair: n for n, pair in enumerate(combinations(space.names, 2))}
+    grids = sorted(grids, key=lambda g: order.get(g.groups, len(order)))
+    cols = min(3, len(grids))
+    rows = math.ceil(len(grids) / cols)
+    fig = Figure(figsize=(max(4.6 * cols, 7.0), 4.0 * rows + 0.8), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
+    low = min(float(np.nanmin(g.fitness)) for g in grids)
+    high = max(float(np.nanmax(g.fitness)) for g in grids)
+    image = None
+    for ax, grid in zip(axes, grids, strict=False):
+        a, b = grid.groups
+        i, j = space.names.index(a), space.names.index(b)
+        extent = _extent(grid.axes[1]) + _extent(grid.axes[0])
+        # Shared colour scale over all maps, so the panels compare; reversed so the best (lowest) is bright.
+        image = ax.imshow(
+            grid.fitness,
+            origin="lower",
+            extent=extent,
+            aspect="auto",
+            cmap="viridis_r",
+            vmin=low,
+            vmax=high,
+            interpolation="nearest",
+        )
+        ax.plot(1.0, 1.0, "P", color="white", markeredgecolor="black", markersize=9, label="original")
+        # EA-CoRL's star last, on top: methods often land on the same design.
+        for m, design in sorted(designs.items(), key=lambda item: item[0] == "ea-corl"):
+            size = 13 if m == "ea-corl" else 10
+            ax.plot(
+                design[j],
+                design[i],
+                MARKERS[m],
+                color=COLORS[m],
+                markeredgecolor="black",
+                markersize=size,
+                label=f"{LABELS[m]} best",
+                clip_on=False,  # a design on a bound sits on the frame
+            )
+        # Grid points at the bounds are cell centres: the map stops at the bounds, halving the edge cells.
+        ax.set_xlim(space.lower[j], space.upper[j])
+        ax.set_ylim(space.lower[i], space.upper[i])
+        ax.set_xlabel(f"{b} factor d")
+        ax.set_ylabel(f"{a} factor d")
+        ax.set_title(f"{a} × {b}")
+    for ax in axes[len(grids) :]:
+        ax.set_axis_off()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize=9)
+    assert image is not None
+    fig.colorbar(image, ax=list(axes[: len(grids)]), label="fitness J (−mean return; lower is better)")
+    fig.suptitle(
+        f"Fitness of {LABELS[method]}'s best policy over pairs of design groups\n"
+        "(groups not on the axes held at its best design)"
+    )
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def _extent(axis: np.ndarray) -> list[float]:
+    """Cell edges around grid points, so each cell is centred on the design it was evaluated at."""
+    half = (axis[1] - axis[0]) / 2 if len(axis) > 1 else 0.5
+    return [float(axis[0] - half), float(axis[-1] + half)]
+
+
+def hardware_table(space: DesignSpace, designs: dict[str, np.ndarray]) -> str:
+    """Markdown: each actuator's original ratio or pitch beside each method's best."""
+    methods = list(designs)
+    rows = {m: hardware_values(space, d) for m, d in designs.items()}
+    header = ["actuator", "group", "unit", "original", *(f"{LABELS[m]} best (factor)" for m in methods)]
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    for k, value in enumerate(hardware_values(space, space.original())):
+        cells = [value.actuator, value.group, value.unit, value.format(value.original)]
+        cells += [f"{rows[m][k].format(rows[m][k].designed)} ({rows[m][k].factor:.2f})" for m in methods]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)

@@ -1,0 +1,157 @@
+"""report.md and its figures for a comparison folder (DIR/<method>/seed_<k>) or a single run folder.
+
+Whatever is missing (no sweeps, one method, unfinished seeds, no filmstrip) is said in the report, under
+"Missing", with the command that would produce it.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from eacorl.config.schema import ConfigError
+from eacorl.play.paths import filmstrip_path
+from eacorl.report.curves import fitness_figure, learning_figure
+from eacorl.report.designs import hardware_table, heatmap_figure, radar_figure
+from eacorl.report.runs import LABELS, Run, best_run, by_method, find_runs
+from eacorl.report.stats import compare_methods, mean_std, summarise
+
+
+def write_report(root: Path) -> Path:
+    runs = find_runs(root)
+    if not runs:
+        raise ConfigError(f"report: no run folder (with a config.yaml) in '{root}'")
+    figures = root / "figures"
+    figures.mkdir(exist_ok=True)
+    groups = by_method(runs)
+    missing: list[str] = []
+    tasks = sorted({r.cfg.task for r in runs})
+    space = runs[0].space
+    lines = [f"# Co-design report: {', '.join(tasks)}", ""]
+    if len(tasks) > 1 or any(r.space.names != space.names for r in runs):
+        missing.append("the runs are of different tasks or design spaces; only per-method results compare")
+
+    lines += ["## Runs", "", *_runs_table(groups, missing), ""]
+    started = [r for r in runs if r.table]
+    if not started:
+        missing.append("no run has finished a generation yet (generations.csv): no figures")
+        return _finish(root, lines, missing)
+
+    summaries = {m: summarise(m, rs) for m, rs in groups.items() if any(r.table for r in rs)}
+    lines += ["## Final results", "", *_results_table(summaries), ""]
+    lines += [compare_methods(summaries.get("ea-corl"), summaries.get("pt-ft")), ""]
+    for method in ("ea-corl", "pt-ft"):
+        if method not in groups:
+            missing.append(f"no {LABELS[method]} runs: `eacorl compare --methods ea-corl,pt-ft,fixed`")
+
+    fitness = fitness_figure(groups, figures / "fitness.png")
+    learning = learning_figure(groups, figures / "learning_curves.png")
+    lines += ["## Fitness over design evaluations", "", _image(root, fitness, "best-so-far fitness"), ""]
+    lines += ["## Learning curves", "", _image(root, learning, "learning curves"), ""]
+
+    best = {m: b for m, b in ((m, best_run(rs)) for m, rs in groups.items()) if b is not None}
+    # The fixed reference's design is the original, which every figure and table shows already.
+    designs = {m: d for m, r in best.items() if m != "fixed" and (d := r.best_design()) is not None}
+    radar = radar_figure(space, designs, figures / "designs.png")
+    lines += ["## Best designs", "", _image(root, radar, "radar chart of the best designs"), ""]
+    lines += [
+        "Best design of each method (its seed with the lowest J*), in hardware units beside the original:",
+        "",
+        hardware_table(space, designs),
+        "",
+    ]
+    lines += ["## Fitness heat-maps", "", *_heatmaps(root, best, designs, figures, missing)]
+    lines += ["## The best chin-up" if "chinup" in tasks else "## The best episode", ""]
+    lines += _filmstrips(root, best, missing)
+    return _finish(root, lines, missing)
+
+
+def _runs_table(groups: dict[str, list[Run]], missing: list[str]) -> list[str]:
+    lines = [
+        "| method | seed | generations | designs evaluated | env steps | J* | folder |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for method, runs in groups.items():
+        for run in runs:
+            total = run.cfg.cmaes.generations
+            done = run.generations_done
+            steps = int(run.table["env_steps"].max()) if run.table else 0
+            lines.append(
+                f"| {LABELS[method]} | {run.seed} | {done}/{total} | {len(run.table.get('fitness', []))} | "
+                f"{steps:,} | {run.best_fitness:.3f} | `{run.folder}` |"
+            )
+            if done < total:
+                missing.append(
+                    f"{LABELS[method]} seed {run.seed} is unfinished ({done}/{total} generations): "
+                    f"`eacorl resume {run.folder}`"
+                )
+    return lines
+
+
+def _results_table(summaries: dict) -> list[str]:
+    lines = [
+        "| method | seeds | best fitness J* (mean ± std) | lowest J* | success of best design | "
+        "success in final generation |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for s in summaries.values():
+        lines.append(
+            f"| {s.label} | {s.seeds} | {mean_std(s.best_fitness)} | {np.min(s.best_fitness):.3f} | "
+            f"{mean_std(s.best_success, 2)} | {mean_std(s.final_success, 2)} |"
+        )
+    lines += [
+        "",
+        "Fitness J = −mean episode return of a design's environments; success is the task's success "
+        "rate (n/a where the task has none).",
+    ]
+    return lines
+
+
+def _heatmaps(
+    root: Path, best: dict[str, Run], designs: dict, figures: Path, missing: list[str]
+) -> list[str]:
+    if not best:
+        return []
+    if best[next(iter(best))].space.dim < 2:
+        return ["The design space has one group: there is no pair of groups to map.", ""]
+    lines = []
+    for method, run in best.items():
+        grids = run.sweeps()
+        if not grids:
+            missing.append(
+                f"no sweeps of {LABELS[method]}'s best run: `eacorl sweep {run.folder} --grid all`"
+            )
+            continue
+        path = heatmap_figure(method, grids, run.space, designs, figures / f"heatmaps_{method}.png")
+        lines += [_image(root, path, f"fitness heat-maps of {LABELS[method]}"), ""]
+    return lines or ["No heat-maps: no sweeps (see Missing).", ""]
+
+
+def _filmstrips(root: Path, best: dict[str, Run], missing: list[str]) -> list[str]:
+    lines = []
+    for method, run in best.items():
+        path = filmstrip_path(run.folder)
+        if path.exists():
+            lines += [
+                f"{LABELS[method]}, best run (seed {run.seed}):",
+                "",
+                _image(root, path, "filmstrip"),
+                "",
+            ]
+        else:
+            missing.append(f"no filmstrip of {LABELS[method]}'s best run: `eacorl play {run.folder}`")
+    return lines or ["No filmstrip (see Missing).", ""]
+
+
+def _image(root: Path, path: Path, alt: str) -> str:
+    return f"![{alt}]({Path(os.path.relpath(path, root)).as_posix()})"
+
+
+def _finish(root: Path, lines: list[str], missing: list[str]) -> Path:
+    lines += ["## Missing", ""]
+    lines += [f"- {item}" for item in missing] if missing else ["Nothing: every figure and table is there."]
+    path = root / "report.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path

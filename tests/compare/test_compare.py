@@ -1,0 +1,126 @@
+"""`eacorl compare` on the gear-lift validation task at a tiny budget: resumability and the Ray path."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from eacorl.compare import jobs
+from eacorl.compare.pipeline import run_compare
+from eacorl.compare.plan import completed_generations, plan_runs
+from eacorl.config.schema import ConfigError
+
+TINY = [
+    "cmaes.generations=2",
+    "cmaes.population_size=4",
+    "cmaes.parents=2",
+    "env.num_envs=8",
+    "env.num_threads=1",
+    "env.episode_length_s=0.4",
+    "codesign.base_iterations=3",
+    "codesign.adaptation_iterations=2",
+    "codesign.pretrain_resample_interval=2",
+    "ppo.actor_hidden_dims=[16]",
+    "ppo.critic_hidden_dims=[16]",
+]
+
+
+def _plan(out: Path, methods: list[str], seeds: int, overrides: list[str] = TINY):
+    return plan_runs("gearlift", methods, seeds, "default", out, overrides)
+
+
+@pytest.fixture
+def resume_calls(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The folders `eacorl resume`'s code path ran on (every run, started or continued, goes there)."""
+    calls: list[str] = []
+    real = jobs.commands.resume
+
+    def spy(args):
+        calls.append(args.run)
+        return real(args)
+
+    monkeypatch.setattr(jobs.commands, "resume", spy)
+    return calls
+
+
+def test_compare_continues_only_unfinished_runs(
+    tmp_path: Path, resume_calls: list[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    out = tmp_path / "cmp"
+    # A first comparison that was stopped after one run ...
+    run_compare(_plan(out, ["ea-corl"], 1), out, sweep_resolution=0, filmstrips=False)
+    assert len(resume_calls) == 1
+    # ... and a second run killed after its first generation (its last checkpoint never committed).
+    pt_ft = _plan(out, ["pt-ft"], 1)[0]
+    jobs.execute_run(pt_ft)
+    latest = sorted((pt_ft.folder / "checkpoints").glob("gen_*"))[-1]
+    shutil.rmtree(latest)
+    assert completed_generations(pt_ft.folder) == 1
+    resume_calls.clear()
+
+    specs = _plan(out, ["ea-corl", "pt-ft"], 2)
+    result = run_compare(specs, out, sweep_resolution=2, filmstrips=False)
+    statuses = {(s.method, s.seed): result.statuses[s.folder] for s in specs}
+    assert statuses == {
+        ("ea-corl", 0): "done",
+        ("ea-corl", 1): "start",
+        ("pt-ft", 0): "resume",
+        ("pt-ft", 1): "start",
+    }
+    assert sorted(resume_calls) == sorted(
+        str(s.folder) for s in specs if statuses[(s.method, s.seed)] != "done"
+    )
+    assert all(completed_generations(s.folder) == 2 for s in specs)
+    # The resumed run's table has each generation once.
+    rows = (pt_ft.folder / "generations.csv").read_text().splitlines()
+    assert len(rows) == 1 + 2 * 4
+    for folder in result.best_runs.values():
+        assert (folder / "sweeps" / "left__right.npz").exists()
+    assert "two-sided Mann-Whitney U" in result.report.read_text()
+
+    # Everything is there: a third call starts nothing and sweeps nothing.
+    resume_calls.clear()
+    swept: list[str] = []
+    monkeypatch.setattr(jobs.commands, "sweep", lambda args: swept.append(args.run) or 0)
+    again = run_compare(specs, out, sweep_resolution=2, filmstrips=False)
+    assert set(again.statuses.values()) == {"done"}
+    assert resume_calls == [] and swept == []
+
+
+def test_compare_refuses_a_folder_of_another_config(tmp_path: Path) -> None:
+    out = tmp_path / "cmp"
+    run_compare(_plan(out, ["fixed"], 1), out, sweep_resolution=0, filmstrips=False)
+    with pytest.raises(ConfigError, match="another config"):
+        run_compare(_plan(out, ["fixed"], 1, [*TINY, "ppo.entropy_coef=0.01"]), out, filmstrips=False)
+
+
+def test_plan_names_bad_methods_and_seeds(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match="unknown method"):
+        _plan(tmp_path, ["ea-corl", "cma"], 1)
+    with pytest.raises(ConfigError, match="at least 1 seed"):
+        _plan(tmp_path, ["ea-corl"], 0)
+
+
+def test_resources_declared_to_ray() -> None:
+    spec = _plan(Path("unused"), ["ea-corl"], 1, [*TINY, "env.num_threads=3", "device=cuda"])[0]
+    job = jobs.run_job(spec)
+    assert (job.num_cpus, job.num_gpus) == (3.0, 1.0)
+    spec = _plan(Path("unused"), ["ea-corl"], 1, [*TINY, "env.num_threads=0"])[0]
+    assert jobs.resources(spec.cfg) == (1.0, 0.0)
+
+
+def test_compare_on_a_local_ray(tmp_path: Path) -> None:
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False)
+    try:
+        out = tmp_path / "cmp"
+        specs = _plan(out, ["ea-corl"], 1)
+        result = run_compare(specs, out, ray_address="local", sweep_resolution=2, filmstrips=False)
+        assert set(result.statuses.values()) == {"start"}
+        assert completed_generations(specs[0].folder) == 2
+        assert (result.best_runs["ea-corl"] / "sweeps" / "left__right.npz").exists()
+        assert ray.is_initialized()  # a Ray the caller started is left running
+    finally:
+        ray.shutdown()
