@@ -18,7 +18,7 @@ PRINT_EVERY = 10  # PPO iterations between console lines
 
 
 def resolve_config(args: argparse.Namespace) -> RunCfg:
-    preset = args.preset or _default_preset(args.task)
+    preset = args.preset or default_preset(args.task)
     overrides = list(args.overrides)
     for flag, key in (
         ("seed", "seed"),
@@ -32,7 +32,7 @@ def resolve_config(args: argparse.Namespace) -> RunCfg:
     return load_config(args.task, preset, args.config_file, overrides)
 
 
-def _default_preset(task: str) -> str | None:
+def default_preset(task: str) -> str | None:
     """A task's everyday preset: `quick` (chin-up) or `default` (validation tasks)."""
     try:
         available = presets(task)
@@ -162,7 +162,7 @@ def _oracle(args: argparse.Namespace) -> int:
         raise ConfigError(
             f"sweep --oracle: task '{args.task}' has no independent oracle (gearlift has)"
         ) from None
-    cfg = load_config(args.task, args.preset or _default_preset(args.task))
+    cfg = load_config(args.task, args.preset or default_preset(args.task))
     kwargs = {"resolution": args.resolution} if args.resolution else {}
     result = oracle.oracle_optimum(cfg, **kwargs)
     print("optimum: " + ",".join(f"{k}={v:.3f}" for k, v in result.design.items()))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from eacorl.cli.commands import _default_preset
+from eacorl.cli.commands import default_preset
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -51,7 +51,7 @@ def compare(args: argparse.Namespace) -> int:
     # Absolute, because Ray workers do not run in this directory.
     out = Path(args.out).resolve()
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
-    preset = args.preset or _default_preset(args.task)
+    preset = args.preset or default_preset(args.task)
     specs = plan_runs(args.task, methods, args.seeds, preset, out, list(args.overrides), args.config_file)
     run_compare(specs, out, args.ray, args.sweep_resolution, filmstrips=not args.no_filmstrip)
     return 0

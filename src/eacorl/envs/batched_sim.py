@@ -92,8 +92,9 @@ class BatchedSim:
             state,
             np.zeros((len(env_ids), 1, self.robot.model.nu)),
         )
-        # An explicit site count: reshape(n, -1, 3) cannot infer -1 from an empty array (a task with no sites).
-        self.site_pos[env_ids] = sensors[:, 0].reshape(len(env_ids), len(self.robot.sites), 3)
+        # An explicit site count: reshape(n, -1, 3) cannot infer -1 from an empty array (no sites).
+        n_sites = len(self.robot.sites)
+        self.site_pos[env_ids] = sensors[:, 0].reshape(len(env_ids), n_sites, 3)
 
     def step(self, control: np.ndarray) -> None:
         """Hold control [N, nu] for `decimation` physics steps of every environment."""

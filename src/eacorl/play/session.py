@@ -51,8 +51,7 @@ class PlaySession:
             trainer = PpoTrainer(self.env, cfg.ppo, log_dir=None, device="cpu", seed=cfg.seed)
         policy = trainer.load(checkpoint / "best.pt")
         # rsl_rl's own loading and inference policy: the deterministic (mean) action, as in evaluation.
-        trainer.runner.alg.load(policy.state, load_cfg=None, strict=True)
-        self.actor = trainer.runner.get_inference_policy("cpu")
+        self.actor = trainer.inference_policy(policy)
         self.dt = float(self.env.dt)
         self.episode_steps = int(self.env.max_episode_length)
         self.env.seed(cfg.seed if seed is None else seed)

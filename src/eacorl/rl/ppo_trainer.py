@@ -15,7 +15,7 @@ import logging
 import os
 import tempfile
 import warnings
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -24,6 +24,7 @@ import torch
 from rsl_rl.env import VecEnv
 from rsl_rl.runners import OnPolicyRunner
 from rsl_rl.utils.logger import Logger
+from tensordict import TensorDict
 
 import eacorl
 from eacorl.codesign.trainer import Evaluation, Policy, TrainResult
@@ -214,8 +215,7 @@ class PpoTrainer:
 
     def evaluate(self, policy: Policy, designs: np.ndarray, seed: int) -> Evaluation:
         """Return of one deterministic episode (mean action) per env, averaged over each design's envs."""
-        self._restore(policy)
-        actor = self.runner.get_inference_policy(self.device)
+        actor = self.inference_policy(policy)
         torch.manual_seed(seed)
         self.env.seed(seed)
         self.env.set_designs(designs)
@@ -252,6 +252,11 @@ class PpoTrainer:
             env_steps=n * steps,
             metrics={k: _per_design_mean(v.cpu().numpy(), index, n_designs) for k, v in metrics.items()},
         )
+
+    def inference_policy(self, policy: Policy) -> Callable[[TensorDict], torch.Tensor]:
+        """The deterministic actor of `policy` (mean action), for rollouts outside training (play)."""
+        self._restore(policy)
+        return self.runner.get_inference_policy(self.device)
 
     def export(self, policy: Policy, path: str) -> None:
         """ONNX file with inputs "obs" [1, P] (normaliser inside) and "design" [1, G], output "actions".

@@ -4,7 +4,8 @@ Each arm starts hanging down (q = 0, small noise, at rest) and must reach the ta
 default) as fast as possible and hold it until the fixed-length episode ends; there is no early
 termination, so every return is over the same number of steps. The reward only depends on how far each arm
 is from the target (see GearliftRewardWeights): mostly the error integrated over the approach, so the
-highest return is the fastest lift, and designs rank by how fast their gearbox lets the payload get there. Success: every arm within `success_angle` of the target and slower than `success_speed`.
+highest return is the fastest lift, and designs rank by how fast their gearbox lets the payload get there.
+Success: every arm within `success_angle` of the target and slower than `success_speed`.
 """
 
 from __future__ import annotations
