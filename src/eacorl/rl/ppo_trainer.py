@@ -203,7 +203,9 @@ class PpoTrainer:
         logger.start_run()
         # learn() leaves the counter at the last iteration done, not the next one: set it ourselves.
         self.runner.current_learning_iteration = self._logged_iterations
-        self.runner.learn(iterations)
+        # set_designs reset every env at once; random initial episode lengths spread the episode ends over
+        # the iterations (as legged_gym/Isaac Lab do), so each PPO batch mixes episode phases.
+        self.runner.learn(iterations, init_at_random_ep_len=True)
         self._logged_iterations += iterations
         if logger.writer is not None:
             logger.writer.close()  # learn() opens a new writer each call and never closes a SummaryWriter
