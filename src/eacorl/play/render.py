@@ -13,7 +13,7 @@ class RenderError(RuntimeError):
 
 
 def free_camera(model: mujoco.MjModel, data: mujoco.MjData) -> mujoco.MjvCamera:
-    """A side view (along +y) of every body at the current pose, all of them in frame.
+    """A three-quarter front view of every body at the current pose, all of them in frame.
 
     The camera stays put while the episode plays, so that the motion shows against the scene (the bar).
     """
@@ -23,10 +23,11 @@ def free_camera(model: mujoco.MjModel, data: mujoco.MjData) -> mujoco.MjvCamera:
     low, high = bodies.min(axis=0), bodies.max(axis=0)
     camera.lookat[:] = (low + high) / 2
     # Half the larger of the height and length of the bodies, with a margin, fills the vertical field of view.
-    half = 0.65 * max(high[2] - low[2], high[0] - low[0], 0.5)
+    half = 0.75 * max(high[2] - low[2], high[0] - low[0], 0.5)
     camera.distance = half / np.tan(np.radians(model.vis.global_.fovy / 2))
-    camera.azimuth = 90.0
-    camera.elevation = -5.0
+    # From the front and to one side: a bar along y reads as a bar, and arms and legs do not overlap.
+    camera.azimuth = 150.0
+    camera.elevation = -10.0
     return camera
 
 

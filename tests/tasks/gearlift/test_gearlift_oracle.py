@@ -31,7 +31,8 @@ def test_optimum_is_well_above_the_holding_threshold(oracle, gearlift_cfg):
     for j, name in enumerate(design_map.space.names):
         gravity = (0.2 * arm[name] / 2 + 0.9 * arm[name]) * 9.81 * sin_target
         threshold = gravity / design_map.torque[j]
-        assert 1.3 * threshold <= oracle.design[name] <= 2.0 * threshold, (name, threshold, oracle.design[name])
+        found = oracle.design[name]
+        assert 1.3 * threshold <= found <= 2.0 * threshold, (name, threshold, found)
 
 
 def test_both_sides_of_the_trade_off(oracle):
