@@ -6,25 +6,14 @@ import shutil
 from pathlib import Path
 
 import pytest
+from tiny_run import TINY_OVERRIDES
 
 from eacorl.compare import jobs
 from eacorl.compare.pipeline import run_compare
 from eacorl.compare.plan import completed_generations, plan_runs
 from eacorl.config.schema import ConfigError
 
-TINY = [
-    "cmaes.generations=2",
-    "cmaes.population_size=4",
-    "cmaes.parents=2",
-    "env.num_envs=8",
-    "env.num_threads=1",
-    "env.episode_length_s=0.4",
-    "codesign.base_iterations=3",
-    "codesign.adaptation_iterations=2",
-    "codesign.pretrain_resample_interval=2",
-    "ppo.actor_hidden_dims=[16]",
-    "ppo.critic_hidden_dims=[16]",
-]
+TINY = TINY_OVERRIDES
 
 
 def _plan(out: Path, methods: list[str], seeds: int, overrides: list[str] = TINY):

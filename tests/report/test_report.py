@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from matplotlib import image
+from tiny_run import TINY_OVERRIDES
 
 from eacorl.compare.pipeline import run_compare
 from eacorl.compare.plan import plan_runs
@@ -17,19 +18,7 @@ from eacorl.report.runs import find_runs
 from eacorl.report.stats import MethodSummary, compare_methods
 from eacorl.report.write import write_report
 
-TINY = [
-    "cmaes.generations=2",
-    "cmaes.population_size=4",
-    "cmaes.parents=2",
-    "env.num_envs=8",
-    "env.num_threads=1",
-    "env.episode_length_s=0.4",
-    "codesign.base_iterations=3",
-    "codesign.adaptation_iterations=2",
-    "codesign.pretrain_resample_interval=2",
-    "ppo.actor_hidden_dims=[16]",
-    "ppo.critic_hidden_dims=[16]",
-]
+TINY = TINY_OVERRIDES
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,15 @@
+"""Config overrides of a tiny but real co-design run, shared by the tests that start many runs."""
+
+TINY_OVERRIDES = [
+    "cmaes.generations=2",
+    "cmaes.population_size=4",
+    "cmaes.parents=2",
+    "env.num_envs=8",
+    "env.num_threads=1",
+    "env.episode_length_s=0.4",
+    "codesign.base_iterations=3",
+    "codesign.adaptation_iterations=2",
+    "codesign.pretrain_resample_interval=2",
+    "ppo.actor_hidden_dims=[16]",
+    "ppo.critic_hidden_dims=[16]",
+]
