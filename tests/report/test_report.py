@@ -52,7 +52,7 @@ def test_report_of_a_comparison(comparison: Path) -> None:
         _assert_real_png(path)
     assert "two-sided Mann-Whitney U test, n = 3 and 3 seeds: U = " in text
     assert "smallest possible p is 0.1" in text or "at the 5 % level" in text
-    assert "| left gearbox | left | ratio 1:N | 1:50 |" in text
+    assert "| left gearboxes | left | ratio 1:N | 1:50 |" in text
     # Without filmstrips the report says what is missing, and how to make it.
     assert "no filmstrip of EA-CoRL's best run: `eacorl play" in text
 

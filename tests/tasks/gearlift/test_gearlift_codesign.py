@@ -1,23 +1,24 @@
-"""End to end: EA-CoRL with the default preset finds the oracle's optimum within 10% in every group."""
+"""End to end: `eacorl codesign --task gearlift` (default preset) finds the oracle's optimum within 10%.
+
+The issue's headline check, run as a user would: the CLI writes best.json, and its design is compared with
+the optimum that `eacorl sweep --task gearlift --oracle` prints. About 1.5 minutes on 2 cores.
+"""
 
 from __future__ import annotations
 
-import pytest
+import json
 
-from eacorl.codesign.loop import run_codesign
-from eacorl.codesign.run_store import RunStore
-from eacorl.config.loader import load_config
-from eacorl.design.design_map import design_map_for
-from eacorl.rl.ppo_trainer import PpoTrainer
-from eacorl.tasks.gearlift.env import make_env
+from eacorl.cli.main import main
 
 
-@pytest.mark.slow
-def test_codesign_finds_the_oracle_optimum(tmp_path, oracle):
-    cfg = load_config("gearlift", "default", overrides=["seed=3"])
-    design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
-    trainer = PpoTrainer(make_env(cfg, design_map), cfg.ppo, log_dir=None, seed=cfg.seed)
-    result = run_codesign(cfg, design_map.space, trainer, RunStore(tmp_path))
-    found = design_map.space.as_dict(result.best_design)
-    for name, optimum in oracle.design.items():
-        assert abs(found[name] - optimum) <= 0.1 * optimum, (found, oracle.design)
+def test_codesign_finds_the_oracle_optimum(tmp_path, capsys):
+    assert main(["sweep", "--task", "gearlift", "--oracle"]) == 0
+    line = capsys.readouterr().out.strip().splitlines()[-1]
+    assert line.startswith("optimum: ")
+    optimum = {k: float(v) for k, v in (item.split("=") for item in line.removeprefix("optimum: ").split(","))}
+
+    assert main(["codesign", "--task", "gearlift", "--seed", "3", "--out", str(tmp_path / "run")]) == 0
+    found = json.loads((tmp_path / "run" / "best.json").read_text())["design"]
+    assert set(found) == set(optimum)
+    for name, value in optimum.items():
+        assert abs(found[name] - value) <= 0.1 * value, (found, optimum)

@@ -16,15 +16,15 @@ def test_env_shapes_and_start():
     env = env_factory("gearlift")(cfg, design_map)
     env.set_designs(np.array([[1.6, 2.9], [3.0, 1.0]]))
     obs = env.get_observations()
-    assert env.num_actions == 4
-    assert obs["policy"].shape == (16, 2 + 2 + 2 + 4)
-    assert obs["privileged"].shape == (16, 2)
+    assert env.num_actions == 8  # position and velocity action of each of the 4 design joints
+    assert obs["policy"].shape == (16, 4 + 4 + 8)
+    assert obs["privileged"].shape == (16, 4)
     torch.testing.assert_close(obs["design"][8], torch.tensor([3.0, 1.0]))
     q = env.sim.qpos[:, env.robot.qpos_adr]
-    assert np.all(np.abs(q) <= cfg.task_cfg.init_joint_noise)  # hanging down
+    assert np.all(np.abs(q) <= cfg.task_cfg.init_joint_noise)  # lifts hanging down, swings at 0
     assert env.max_episode_length == 75  # 1.5 s of 20 ms steps
     for _ in range(3):
-        obs, reward, dones, extras = env.step(torch.zeros(16, 4))
+        obs, reward, dones, extras = env.step(torch.zeros(16, env.num_actions))
     assert reward.shape == (16,) and dones.shape == (16,) and not dones.any()
     assert torch.isfinite(reward).all()
     assert extras["episode_success"].shape == (16,)

@@ -1,4 +1,4 @@
-"""Reward terms, success and config validation of the gear-lift task."""
+"""Reward terms, stops, success and config validation of the gear-lift task."""
 
 from __future__ import annotations
 
@@ -7,26 +7,41 @@ import math
 import numpy as np
 import pytest
 
+from eacorl.config.loader import load_config
 from eacorl.config.schema import ConfigError
+from eacorl.design.design_map import design_map_for
 from eacorl.tasks.gearlift.config import GearliftCfg
+from eacorl.tasks.gearlift.env import make_task
 from eacorl.tasks.gearlift.task import joint_reward_terms
 
 
-def test_reward_is_best_at_the_target():
+def test_stops_are_the_targets_and_home_lies_past_them():
+    cfg = load_config("gearlift", "default")
+    robot, task = make_task(cfg, design_map_for(cfg.design.robot, None, "physical"))
+    assert robot.space.joints == ("left_lift", "left_swing", "right_lift", "right_swing")
+    np.testing.assert_allclose(task.stops, [math.pi / 2, 3.0, math.pi / 2, 3.0], atol=1e-6)
+    # The zero action's position target is past every stop by enough to saturate the largest drive.
+    np.testing.assert_allclose(robot.home_q, robot.q_range[:, 1])
+    assert np.all(robot.kp * (robot.home_q - task.stops) > 4.0 * robot.torque + robot.kd * 30.0)
+
+
+def test_reward_is_best_at_the_stop():
     cfg = GearliftCfg()
-    q = np.array([[cfg.target_angle] * 2, [cfg.target_angle - 0.1] * 2, [0.0, 0.0], [2.5, 2.5]])
-    terms = joint_reward_terms(cfg, q)
+    stops = np.array([math.pi / 2, 3.0])
+    q = np.array([stops, stops - 0.1, [0.0, 0.0]])
+    terms = joint_reward_terms(cfg, q, stops)
     weights = {"target": cfg.rewards.target, "error": cfg.rewards.error}
     reward = sum(weights[name] * term.sum(axis=1) for name, term in terms.items())
-    assert np.all(np.diff(reward[:3]) < 0)  # the farther below the target, the lower
-    assert reward[0] > reward[3]  # above it is no better
+    assert np.all(np.diff(reward) < 0)  # the farther below the stop, the lower
     np.testing.assert_allclose(terms["target"][0], 1.0)
     np.testing.assert_allclose(terms["error"][0], 0.0, atol=1e-12)
+    np.testing.assert_allclose(terms["error"][2], stops)
+    assert cfg.rewards.target < 0.1 * abs(cfg.rewards.error)  # a tiny bonus: the error integral ranks
 
 
 @pytest.mark.parametrize(
     ("field", "value"),
-    [("target_angle", 0.0), ("target_angle", math.pi), ("tracking_sigma", 0.0), ("init_joint_noise", -0.1)],
+    [("tracking_sigma", 0.0), ("init_joint_noise", -0.1), ("action_scale", 0.0)],
 )
 def test_config_rejects_bad_values(field, value):
     with pytest.raises(ConfigError, match=field):

@@ -1,26 +1,32 @@
 <!--
-  Gear-lift validation robot: two independent single-joint arms side by side, each driven by the same
-  motor through its own gearbox (design group 'left' or 'right'), each lifting a 0.9 kg payload from
-  hanging straight down (q = 0) to 60 deg (q = pi/3, the task's target) as fast as possible and holding it.
+  Gear-lift validation robot: two independent drive groups side by side ('left', 'right'). Each group has
+  two joints whose gearboxes are scaled by the same design factor d (as RH5's leg group scales several
+  joints): a 'lift' arm in the vertical plane and a 'swing' link in the horizontal plane.
 
-  Every design joint is a hinge about the world y axis at the shoulder; q > 0 swings the arm (towards -x) and
-  up. The arms share no body and cannot touch (contacts are off), so the lifts are independent and the
-  fitness of a design is the sum of one function per group (eacorl.tasks.gearlift.oracle relies on it).
+  lift (hinge about the world y axis): a light 0.25 m link (0.05 kg) carrying a payload (1.2 kg left,
+  2.1 kg right), starting hanging down (q = 0). Its target is the hard stop at 90 deg (horizontal), where
+  the gravity torque m g L is largest: 3.00 N m (left) and 5.21 N m (right). With the 2 N m motor of
+  design_map.yaml, d_tau = m g L / 2 N m = 1.50 (left) and 2.61 (right): below d_tau the arm stalls (or,
+  carried by its momentum, touches the stop and falls back) at asin(d / d_tau) short of the stop, far from
+  the target; above d_tau it reaches the stop and the stop holds it while the drive keeps pushing.
+  swing (hinge about the vertical axis, no gravity load): a light link starting at q = 0 whose target is the
+  hard stop 3 rad away. Its no-load speed 8 rad/s / d caps the travel: it takes about 3 d / 8 s, so its
+  error integral rises linearly with d (the acceleration time, with armature 0.002 d^2, is a few ms).
 
-  Links: capsules of 0.2 kg, 0.3 m (left) and 0.5 m (right), payload at the tip. Inertia about the shoulder
-  0.087 (left) and 0.242 kg m^2 (right); gravity torque at the target m g L_com sin 60: 2.55 and 4.25 N m,
-  so holding needs d >= 1.02 (left) and 1.70 (right) with the 2.5 N m motor of design_map.yaml.
+  Why the optimum is interior and sharp: the sum of both errors is a cliff below d_tau (the lift stalls)
+  and a linear rise above it (the swing slows, and so does the lift, whose no-load speed is 40 rad/s / d):
+  the minimum sits just above d_tau, about 1.52 (left) and 2.62 (right), with linear sides rather than the
+  flat quadratic bottom of smooth trade-offs.
 
-  Why the optimum is interior and well above that threshold: armature 0.02 kg m^2 is the reflected rotor
-  inertia at factor 1; with the physical actuator model it is 0.02 d^2, equal to the arm's own inertia at
-  d ~ 2.1 (left) and 3.5 (right), and the no-load speed 12 rad/s / d (back-EMF damping tau_max / qdot_max,
-  added to the joint damping, zero here) caps the swing speed. Too low a factor cannot lift the payload to
-  the target (d < threshold) or accelerates it slowly; too high a factor is slow (speed cap, inertia). The
-  oracle's optimum is about 1.65 (left) and 2.40 (right): 1.6 and 1.4 x the holding thresholds.
+  Hard stops: the upper limit of a fixed tendon '<joint>_stop' on each design joint (the task's target,
+  read from here). The joint ranges themselves, which bound the PD position target, end 0.3 rad beyond the
+  stops, and keyframe 'home' (the nominal position target) lies at those ends: the zero action commands a
+  target past the stop, so the PD drive saturates all the way and keeps pushing into the stop, which is the
+  best-effort controller of the oracle. A stop (not the PD) holding the arm leaves no precision to learn.
+  Contacts are off (the groups cannot touch), so the groups are independent and the fitness is a sum of
+  one curve per group (eacorl.tasks.gearlift.oracle relies on it).
 
   Actuators: none here; eacorl.envs.robot.Robot adds the PD actuators of design_map.yaml.
-  Keyframe 'home' is the PD controller's nominal pose (the target): a zero position action commands the
-  target angle. Episodes start hanging down (the task's reset, not the keyframe).
 -->
 <mujoco model="gearlift">
   <compiler angle="radian" autolimits="true"/>
@@ -29,32 +35,54 @@
   </option>
 
   <default>
-    <!-- A soft, critically damped stop: an arm at a joint limit does not bounce back (no pumping). -->
-    <joint type="hinge" axis="0 1 0" range="-0.3 2.6" armature="0.02" damping="0" solreflimit="0.02 1"/>
-    <geom type="capsule" size="0.02" rgba="0.6 0.6 0.65 1"/>
+    <joint type="hinge" damping="0"/>
+    <!-- Stiff, overdamped stops: a saturated drive pushing into one penetrates it by under 0.01 rad, and an
+         arm hitting one at speed does not bounce back (a rebound made the return jagged in d). -->
+    <tendon solreflimit="0.01 2" solimplimit="0.95 0.99 0.001"/>
+    <default class="lift">
+      <joint axis="0 1 0" range="-0.3 1.8707963" armature="0.0005"/>
+    </default>
+    <default class="swing">
+      <joint axis="0 0 1" range="-0.3 3.3" armature="0.002"/>
+    </default>
+    <geom type="capsule" size="0.015" rgba="0.6 0.6 0.65 1"/>
   </default>
 
   <worldbody>
     <light pos="0 0 3" dir="0 0 -1"/>
     <geom name="floor" type="plane" size="1 1 0.05" rgba="0.9 0.9 0.9 1"/>
-    <geom name="stand" type="box" pos="0 0 0.6" size="0.03 0.45 0.03" rgba="0.3 0.3 0.3 1"/>
 
-    <body name="left_arm" pos="0 0.3 0.6">
-      <joint name="left"/>
-      <geom name="left_link" fromto="0 0 0 0 0 -0.3" mass="0.2"/>
-      <geom name="left_payload" type="sphere" pos="0 0 -0.3" size="0.05" mass="0.9" rgba="0.2 0.5 0.9 1"/>
-      <site name="left_payload" pos="0 0 -0.3"/>
+    <body name="left_lift_arm" pos="0 0.3 0.6">
+      <joint name="left_lift" class="lift"/>
+      <geom name="left_lift_link" fromto="0 0 0 0 0 -0.25" mass="0.05"/>
+      <geom name="left_payload" type="sphere" pos="0 0 -0.25" size="0.05" mass="1.2" rgba="0.2 0.5 0.9 1"/>
+      <site name="left_payload" pos="0 0 -0.25"/>
+    </body>
+    <body name="left_swing_arm" pos="0.4 0.3 0.2">
+      <joint name="left_swing" class="swing"/>
+      <geom name="left_swing_link" fromto="0 0 0 0.2 0 0" mass="0.1"/>
     </body>
 
-    <body name="right_arm" pos="0 -0.3 0.6">
-      <joint name="right"/>
-      <geom name="right_link" fromto="0 0 0 0 0 -0.5" mass="0.2"/>
-      <geom name="right_payload" type="sphere" pos="0 0 -0.5" size="0.05" mass="0.9" rgba="0.9 0.4 0.2 1"/>
-      <site name="right_payload" pos="0 0 -0.5"/>
+    <body name="right_lift_arm" pos="0 -0.3 0.6">
+      <joint name="right_lift" class="lift"/>
+      <geom name="right_lift_link" fromto="0 0 0 0 0 -0.25" mass="0.05"/>
+      <geom name="right_payload" type="sphere" pos="0 0 -0.25" size="0.05" mass="2.1" rgba="0.9 0.4 0.2 1"/>
+      <site name="right_payload" pos="0 0 -0.25"/>
+    </body>
+    <body name="right_swing_arm" pos="0.4 -0.3 0.2">
+      <joint name="right_swing" class="swing"/>
+      <geom name="right_swing_link" fromto="0 0 0 0.2 0 0" mass="0.1"/>
     </body>
   </worldbody>
 
+  <tendon>
+    <fixed name="left_lift_stop" range="-0.3 1.5707963"><joint joint="left_lift" coef="1"/></fixed>
+    <fixed name="left_swing_stop" range="-0.3 3.0"><joint joint="left_swing" coef="1"/></fixed>
+    <fixed name="right_lift_stop" range="-0.3 1.5707963"><joint joint="right_lift" coef="1"/></fixed>
+    <fixed name="right_swing_stop" range="-0.3 3.0"><joint joint="right_swing" coef="1"/></fixed>
+  </tendon>
+
   <keyframe>
-    <key name="home" qpos="1.0471976 1.0471976"/>
+    <key name="home" qpos="1.8707963 3.3 1.8707963 3.3"/>
   </keyframe>
 </mujoco>

@@ -1,11 +1,13 @@
 """The gear-lift task as pure functions of a batched Frame (eacorl.envs.task.Task).
 
-Each arm starts hanging down (q = 0, small noise, at rest) and must reach the target angle (60 deg by
-default) as fast as possible and hold it until the fixed-length episode ends; there is no early
-termination, so every return is over the same number of steps. The reward only depends on how far each arm
-is from the target (see GearliftRewardWeights): mostly the error integrated over the approach, so the
-highest return is the fastest lift, and designs rank by how fast their gearbox lets the payload get there.
-Success: every arm within `success_angle` of the target and slower than `success_speed`.
+Each group's lift arm starts hanging down and its swing link at q = 0 (small noise, at rest); every design
+joint must reach its hard stop (gearlift.xml: the upper limit of the tendon '<joint>_stop') as fast as
+possible. There is no early termination, so every return is over the same number of steps. The reward only
+depends on how far each joint is from its stop (see GearliftRewardWeights): the highest return is the
+fastest travel, which for every design is the saturated push the zero action already gives, so designs
+rank by their physics alone: a lift below d_tau stalls short of its stop, and above it the swing (and the
+lift) slow down linearly with d. Success: every joint within `success_angle` of its stop and slower than
+`success_speed`.
 """
 
 from __future__ import annotations
@@ -21,12 +23,18 @@ from eacorl.tasks.gearlift.config import GearliftCfg
 SITES = ("left_payload", "right_payload")
 
 
-def joint_reward_terms(cfg: GearliftCfg, q: np.ndarray) -> dict[str, np.ndarray]:
-    """Unweighted reward terms of each arm, [N, J] each; the task's terms are their sums over the arms.
+def stop_angles(robot: Robot) -> np.ndarray:
+    """[J] each design joint's hard stop: the upper limit of its fixed tendon '<joint>_stop'."""
+    model = robot.model
+    return np.array([model.tendon_range[model.tendon(f"{joint}_stop").id, 1] for joint in robot.space.joints])
 
-    The oracle scores its scripted controller with this same function, one arm at a time.
+
+def joint_reward_terms(cfg: GearliftCfg, q: np.ndarray, stops: np.ndarray) -> dict[str, np.ndarray]:
+    """Unweighted reward terms of each design joint, [N, J] each; the task's terms are their sums.
+
+    The oracle scores its scripted controller with this same function, one joint at a time.
     """
-    error = np.abs(q - cfg.target_angle)
+    error = np.abs(q - stops)
     return {"target": np.exp(-((error / cfg.tracking_sigma) ** 2)), "error": error}
 
 
@@ -36,16 +44,17 @@ class GearliftTask:
     def __init__(self, cfg: GearliftCfg, robot: Robot, dt: float) -> None:
         self.cfg = cfg
         self.robot = robot
+        self.stops = stop_angles(robot)
         self.reward_weights = {name: w * dt for name, w in asdict(cfg.rewards).items()}
         self.action_scale = cfg.action_scale
         self.velocity_scale = cfg.velocity_scale
         self.clip_actions = cfg.clip_actions
         model = robot.model
-        # The arm bodies hang from the world body, so their pos is their shoulder's world position.
-        self.shoulder_z = np.array([model.body_pos[model.joint(j).bodyid[0], 2] for j in robot.space.joints])
+        # The lift arms hang from the world body, so their pos is their shoulder's world position.
+        self.shoulder_z = model.body_pos[model.site_bodyid[robot.site_ids], 2].copy()
 
     def start_state(self, n: int) -> tuple[np.ndarray, np.ndarray]:
-        """The noise-free start: every arm hanging straight down, at rest."""
+        """The noise-free start: lifts hanging straight down, swings at q = 0, at rest."""
         robot = self.robot
         qpos = np.tile(robot.model.qpos0, (n, 1))
         qpos[:, robot.qpos_adr] = 0.0
@@ -58,10 +67,10 @@ class GearliftTask:
         return qpos, qvel
 
     def observations(self, frame: Frame) -> dict[str, np.ndarray]:
+        # q - q_home would only repeat q - q_stop shifted by a constant, so it is left out.
         policy = np.concatenate(
             [
-                frame.q - self.cfg.target_angle,
-                frame.q - self.robot.home_q,
+                frame.q - self.stops,
                 frame.qd,
                 frame.actions,  # the previous action of the policy's next decision
             ],
@@ -71,14 +80,15 @@ class GearliftTask:
         return {"policy": policy, "privileged": frame.torque / frame.tau_max}
 
     def reward_terms(self, frame: Frame) -> dict[str, np.ndarray]:
-        return {name: term.sum(axis=1) for name, term in joint_reward_terms(self.cfg, frame.q).items()}
+        terms = joint_reward_terms(self.cfg, frame.q, self.stops)
+        return {name: term.sum(axis=1) for name, term in terms.items()}
 
     def terminated(self, frame: Frame) -> np.ndarray:
         return np.zeros(len(frame.q), dtype=bool)
 
     def success(self, frame: Frame) -> np.ndarray:
-        at_target = np.abs(frame.q - self.cfg.target_angle) < self.cfg.success_angle
-        return np.all(at_target & (np.abs(frame.qd) < self.cfg.success_speed), axis=1)
+        at_stop = np.abs(frame.q - self.stops) < self.cfg.success_angle
+        return np.all(at_stop & (np.abs(frame.qd) < self.cfg.success_speed), axis=1)
 
     def episode_metrics(self, frame: Frame) -> dict[str, np.ndarray]:
         # Height of the lower payload above its shoulder: its episode maximum is 0 m once both got level.
