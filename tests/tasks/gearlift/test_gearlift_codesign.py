@@ -15,7 +15,8 @@ def test_codesign_finds_the_oracle_optimum(tmp_path, capsys):
     assert main(["sweep", "--task", "gearlift", "--oracle"]) == 0
     line = capsys.readouterr().out.strip().splitlines()[-1]
     assert line.startswith("optimum: ")
-    optimum = {k: float(v) for k, v in (item.split("=") for item in line.removeprefix("optimum: ").split(","))}
+    pairs = (item.split("=") for item in line.removeprefix("optimum: ").split(","))
+    optimum = {name: float(value) for name, value in pairs}
 
     assert main(["codesign", "--task", "gearlift", "--seed", "3", "--out", str(tmp_path / "run")]) == 0
     found = json.loads((tmp_path / "run" / "best.json").read_text())["design"]
