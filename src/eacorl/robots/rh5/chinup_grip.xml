@@ -4,13 +4,15 @@
   scaled by 55/53.72 from the URDFs; 17 modelled hinges, all other DoFs locked at the URDF zero
   pose).
 
-  Grip: each hand is welded (site-to-site weld, independent of qpos0) to a light "carriage" at the
-  bar axis that slides along the bar (grip_slide_*) and turns about it (grip_hinge_*). The hand can
-  thus slide along and turn about the bar but never leave it, without any hand-bar collision.
-  A weld, not a connect, so the hand cannot tilt about the other axes (a real closed grip) and the
-  wrist joints stay meaningful. The carriage site is world-aligned; the hand's grip site is defined
-  so that it is world-aligned at keyframe 'home', so the welds are satisfied there.
-  Carriage joints are passive (not actuated; the task code excludes grip_*), lightly damped.
+  Grip: each hand holds on to a light "carriage" at the bar axis that slides along the bar
+  (grip_slide_*), with two site-to-site connects (independent of qpos0) between two points of the hand
+  on the bar axis, 6 cm apart (grip_*_a, grip_*_b), and their twins on the carriage. Two points on a line
+  leave exactly one rotation free, about that line: the hand slides along and turns about the bar but
+  never leaves it and cannot tilt about the other axes (a real closed grip, so the wrist joints stay
+  meaningful), without any hand-bar collision. Same 6 constraint rows per hand as a weld, one DoF fewer
+  than a carriage that slides and turns (the turning is the connects' free rotation). The hand's grip
+  sites lie on world y at keyframe 'home', so the connects are satisfied there.
+  The carriage joints are passive (not actuated; the task code excludes grip_*), lightly damped.
 
   No actuators here: the project's loader adds the PD actuators of the 17 joints with MjSpec.
 -->
@@ -60,27 +62,29 @@
 
     <body name="grip_carriage_l" pos="0.244092 0.317074 2.237748" childclass="carriage">
       <joint name="grip_slide_l" type="slide" axis="0 1 0" range="-1.267 0.633"/>
-      <joint name="grip_hinge_l" type="hinge" axis="0 1 0"/>
       <inertial pos="0 0 0" mass="0.02" diaginertia="1e-5 1e-5 1e-5"/>
-      <site name="grip_bar_l" size="0.01"/>
+      <site name="grip_bar_l_a" pos="0 0.03 0" size="0.005"/>
+      <site name="grip_bar_l_b" pos="0 -0.03 0" size="0.005"/>
     </body>
     <body name="grip_carriage_r" pos="0.244092 -0.317074 2.237748" childclass="carriage">
       <joint name="grip_slide_r" type="slide" axis="0 1 0" range="-0.633 1.267"/>
-      <joint name="grip_hinge_r" type="hinge" axis="0 1 0"/>
       <inertial pos="0 0 0" mass="0.02" diaginertia="1e-5 1e-5 1e-5"/>
-      <site name="grip_bar_r" size="0.01"/>
+      <site name="grip_bar_r_a" pos="0 0.03 0" size="0.005"/>
+      <site name="grip_bar_r_b" pos="0 -0.03 0" size="0.005"/>
     </body>
   </worldbody>
 
   <equality>
-    <!-- stiff, nearly hard welds (solref timeconst = 2 dt, solimp near 1): < 1 mm residual while
+    <!-- stiff, nearly hard connects (solref timeconst = 2 dt, solimp near 1): < 1 mm residual while
          hanging the full 55 kg; the default (0.9, 0.95) lets the hands sag ~25 mm -->
-    <weld name="grip_l" site1="grip_l" site2="grip_bar_l" solref="0.01 1" solimp="0.99 0.999 0.001"/>
-    <weld name="grip_r" site1="grip_r" site2="grip_bar_r" solref="0.01 1" solimp="0.99 0.999 0.001"/>
+    <connect name="grip_l_a" site1="grip_l_a" site2="grip_bar_l_a" solref="0.01 1" solimp="0.99 0.999 0.001"/>
+    <connect name="grip_l_b" site1="grip_l_b" site2="grip_bar_l_b" solref="0.01 1" solimp="0.99 0.999 0.001"/>
+    <connect name="grip_r_a" site1="grip_r_a" site2="grip_bar_r_a" solref="0.01 1" solimp="0.99 0.999 0.001"/>
+    <connect name="grip_r_b" site1="grip_r_b" site2="grip_bar_r_b" solref="0.01 1" solimp="0.99 0.999 0.001"/>
   </equality>
 
   <keyframe>
     <!-- root(7), LLHip3 LLKnee LRHip3 LRKnee BodyPitch, left arm S1 S2 S3 Elbow WP WY, right arm, carriages -->
-    <key name="home" qpos="0 0 0.91979 1 0 0 0  -0.05 0.05 -0.05 0.05 0  -2.88 0.2 0 -0.15 0 0  -2.88 0.2 0 -0.15 0 0  0 0 0 0"/>
+    <key name="home" qpos="0 0 0.91979 1 0 0 0  -0.05 0.05 -0.05 0.05 0  -2.88 0.2 0 -0.15 0 0  -2.88 0.2 0 -0.15 0 0  0 0"/>
   </keyframe>
 </mujoco>

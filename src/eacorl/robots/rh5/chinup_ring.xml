@@ -2,7 +2,7 @@
   RH5 chin-up, RING model: benchmark baseline in the style of the original (Isaac Gym) setup.
   Dimensions, masses and limits after the RH5/RH5v2 URDFs of ARC-OPT/wbc (BSD-3-Clause); same
   robot as chinup_grip.xml (rh5_body.xml: 55 kg, 17 modelled hinges, all other DoFs locked at the
-  URDF zero pose). No carriages and no weld: each hand carries a "hollow cylinder" of 10 capsules
+  URDF zero pose). No carriages and no grip constraints: each hand carries a "hollow cylinder" of 10 capsules
   (radius 8 mm, 80 mm long, parallel to the bar, on a 31 mm circle: bar radius 16 mm + 7 mm
   clearance) around the bar, colliding only with the bar (contype 4 / bar conaffinity 4).
   Capsule-cylinder pairs go through the general convex collider (no analytic pair), so the grip

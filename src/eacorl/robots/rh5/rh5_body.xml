@@ -113,6 +113,9 @@
                   <geom name="hand_l" type="box" pos="0 0 -0.085" size="0.025 0.045 0.06"/>
                   <!-- grip point: on the bar axis when gripping; frame world-aligned at 'home' -->
                   <site name="grip_l" pos="0 0 -0.12" quat="0.130383 -0.0032603 0.9911485 -0.0247839" size="0.012"/>
+                  <!-- two points on the bar axis, 6 cm apart: the connects of chinup_grip.xml -->
+                  <site name="grip_l_a" pos="0.000000 0.029963 -0.121499" size="0.005"/>
+                  <site name="grip_l_b" pos="0.000000 -0.029963 -0.118501" size="0.005"/>
                   <frame pos="0 0 -0.12" quat="0.130383 -0.0032603 0.9911485 -0.0247839">
                     <geom class="ring" fromto=" 0.0310  -0.04  0.0000  0.0310 0.04  0.0000"/>
                     <geom class="ring" fromto=" 0.0251  -0.04  0.0182  0.0251 0.04  0.0182"/>
@@ -156,6 +159,9 @@
                   <inertial pos="0 0 -0.06" mass="2.115" diaginertia="0.004 0.004 0.002"/>
                   <geom name="hand_r" type="box" pos="0 0 -0.085" size="0.025 0.045 0.06"/>
                   <site name="grip_r" pos="0 0 -0.12" quat="0.130383 0.0032603 0.9911485 0.0247839" size="0.012"/>
+                  <!-- two points on the bar axis, 6 cm apart: the connects of chinup_grip.xml -->
+                  <site name="grip_r_a" pos="0.000000 0.029963 -0.118501" size="0.005"/>
+                  <site name="grip_r_b" pos="0.000000 -0.029963 -0.121499" size="0.005"/>
                   <frame pos="0 0 -0.12" quat="0.130383 0.0032603 0.9911485 0.0247839">
                     <geom class="ring" fromto=" 0.0310  -0.04  0.0000  0.0310 0.04  0.0000"/>
                     <geom class="ring" fromto=" 0.0251  -0.04  0.0182  0.0251 0.04  0.0182"/>

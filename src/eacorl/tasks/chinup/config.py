@@ -30,9 +30,9 @@ class ChinupRewardWeights:
 
 @dataclass
 class ChinupCfg:
-    grip: Literal["weld", "ring"] = (
-        "weld"  # weld: the sliding-hinge grip; ring: the original's collision ring
-    )
+    # constraint: the hands slide along and turn about the bar on equality constraints (no collision);
+    # ring: the original's hollow cylinders of capsules colliding with the bar, kept for comparison.
+    grip: Literal["constraint", "ring"] = "constraint"
     rewards: ChinupRewardWeights = field(default_factory=ChinupRewardWeights)
     goal_above_bar: float = 0.15  # m: the head's goal p_goal lies this far above the bar axis
     init_joint_noise: float = 0.05  # rad: uniform noise on the design joints at reset

@@ -10,7 +10,7 @@ from eacorl.envs.vec_env import CodesignVecEnv
 from eacorl.tasks.chinup.config import ChinupCfg
 from eacorl.tasks.chinup.task import SITES, ChinupTask
 
-# grip "weld" runs the design map's own model (RH5: chinup_grip.xml); "ring" the collision-ring model
+# grip "constraint" runs the design map's own model (RH5: chinup_grip.xml); "ring" the collision-ring model
 # shipped beside it, the original's hollow cylinders, for comparison.
 RING_MODEL = "chinup_ring.xml"
 
