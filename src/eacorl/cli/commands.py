@@ -6,12 +6,13 @@ import argparse
 import json
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from eacorl.config.loader import config_to_yaml, load_config, load_run_config, presets, save_config
 from eacorl.config.schema import ConfigError, RunCfg
-from eacorl.design.design_map import design_map_for, load_design_map
+from eacorl.design.design_map import DesignMap, design_map_for, load_design_map
 from eacorl.design.hardware import hardware_values
 
 PRINT_EVERY = 10  # PPO iterations between console lines
@@ -58,27 +59,33 @@ def codesign(args: argparse.Namespace) -> int:
             f"--out: run folder '{out}' already holds a run; continue it with `eacorl resume {out}` "
             "or choose another folder"
         )
+    # Build everything a bad config, design map or model can break before the run folder exists.
+    design_map, env = _environment(cfg)
     out.mkdir(parents=True, exist_ok=True)
     save_config(cfg, out / "config.yaml")
-    return _run(cfg, out)
+    return _run(cfg, out, design_map, env)
 
 
 def resume(args: argparse.Namespace) -> int:
     run = Path(args.run)
     cfg = load_run_config(run / "config.yaml")
-    return _run(cfg, run)
+    return _run(cfg, run, *_environment(cfg))
 
 
-def _run(cfg: RunCfg, out: Path) -> int:
-    from eacorl.codesign.loop import Progress, run_codesign
-    from eacorl.codesign.run_store import RunStore
-    from eacorl.rl.ppo_trainer import PpoTrainer
+def _environment(cfg: RunCfg) -> tuple[DesignMap, Any]:
     from eacorl.tasks import env_factory
 
     design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
+    return design_map, env_factory(cfg.task)(cfg, design_map)
+
+
+def _run(cfg: RunCfg, out: Path, design_map: DesignMap, env: Any) -> int:
+    from eacorl.codesign.loop import Progress, run_codesign
+    from eacorl.codesign.run_store import RunStore
+    from eacorl.rl.ppo_trainer import PpoTrainer
+
     space = design_map.space
     store = RunStore(out)
-    env = env_factory(cfg.task)(cfg, design_map)
     trainer = PpoTrainer(
         env,
         cfg.ppo,
