@@ -39,6 +39,12 @@ class GearliftCfg:
             "init_joint_noise",
             f"must be non-negative, got {self.init_joint_noise}",
         )
-        for name in ("tracking_sigma", "action_scale", "velocity_scale", "clip_actions", "success_angle",
-                     "success_speed"):
+        for name in (
+            "tracking_sigma",
+            "action_scale",
+            "velocity_scale",
+            "clip_actions",
+            "success_angle",
+            "success_speed",
+        ):
             require(getattr(self, name) > 0, name, f"must be positive, got {getattr(self, name)}")
