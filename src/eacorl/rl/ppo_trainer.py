@@ -16,6 +16,7 @@ import os
 import tempfile
 import warnings
 from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -176,7 +177,11 @@ class PpoTrainer:
             device=device,
         )
         runner.logger.print_every = print_every
-        runner.add_git_repo_to_log(eacorl.__file__)
+        # rsl_rl stores the git state of the code with the logs; of rsl_rl itself by default, which is an
+        # installed package (no repository: a warning at every train() call). Keep eacorl's, where it is one.
+        source = Path(eacorl.__file__).resolve()
+        in_repository = any((parent / ".git").exists() for parent in source.parents)
+        runner.logger.git_status_repos = [str(source)] if in_repository else []
         self._base_schedule = runner.alg.schedule
         self._fresh = self._snapshot(iteration=0)
         self._logged_iterations = 0  # continues across train() calls so the TensorBoard curves are continuous
