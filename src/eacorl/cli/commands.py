@@ -101,9 +101,9 @@ def _run(cfg: RunCfg, out: Path, design_map: DesignMap, env: Any) -> int:
     )
 
     def report(p: Progress) -> None:
-        label = "pre-training" if p.generation == 0 else f"generation {p.generation}/{p.generations}"
         print(
-            f"[{label}] J* = {p.best_fitness:.3f} | this generation's best {p.generation_best:.3f}, "
+            f"[generation {p.generation}/{p.generations}] J* = {p.best_fitness:.3f} | "
+            f"this generation's best {p.generation_best:.3f}, "
             f"success {p.generation_best_success:.0%} | {p.env_steps:,} env steps | "
             f"elapsed {_hms(p.elapsed_s)} | left ~{_hms(p.remaining_s)}",
             flush=True,

@@ -44,7 +44,7 @@ class CodesignResult:
 
 @dataclass
 class Progress:
-    generation: int  # completed generations (0: pre-training done)
+    generation: int  # completed generations
     generations: int
     best_fitness: float
     generation_best: float
