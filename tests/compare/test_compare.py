@@ -8,9 +8,10 @@ from pathlib import Path
 import pytest
 from tiny_run import TINY_OVERRIDES
 
+from eacorl.codesign.run_store import RunStore
 from eacorl.compare import jobs
 from eacorl.compare.pipeline import run_compare
-from eacorl.compare.plan import completed_generations, plan_runs
+from eacorl.compare.plan import plan_runs
 from eacorl.config.schema import ConfigError
 
 TINY = TINY_OVERRIDES
@@ -46,7 +47,7 @@ def test_compare_continues_only_unfinished_runs(
     jobs.execute_run(pt_ft)
     latest = sorted((pt_ft.folder / "checkpoints").glob("gen_*"))[-1]
     shutil.rmtree(latest)
-    assert completed_generations(pt_ft.folder) == 1
+    assert RunStore(pt_ft.folder).completed_generations() == 1
     resume_calls.clear()
 
     specs = _plan(out, ["ea-corl", "pt-ft"], 2)
@@ -61,7 +62,7 @@ def test_compare_continues_only_unfinished_runs(
     assert sorted(resume_calls) == sorted(
         str(s.folder) for s in specs if statuses[(s.method, s.seed)] != "done"
     )
-    assert all(completed_generations(s.folder) == 2 for s in specs)
+    assert all(RunStore(s.folder).completed_generations() == 2 for s in specs)
     # The resumed run's table has each generation once.
     rows = (pt_ft.folder / "generations.csv").read_text().splitlines()
     assert len(rows) == 1 + 2 * 4
@@ -108,7 +109,7 @@ def test_compare_on_a_local_ray(tmp_path: Path) -> None:
         specs = _plan(out, ["ea-corl"], 1)
         result = run_compare(specs, out, ray_address="local", sweep_resolution=2, filmstrips=False)
         assert set(result.statuses.values()) == {"start"}
-        assert completed_generations(specs[0].folder) == 2
+        assert RunStore(specs[0].folder).completed_generations() == 2
         assert (result.best_runs["ea-corl"] / "sweeps" / "left__right.npz").exists()
         assert ray.is_initialized()  # a Ray the caller started is left running
     finally:

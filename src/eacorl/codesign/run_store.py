@@ -44,6 +44,13 @@ class RunStore:
         done = sorted(p for p in self.checkpoints.iterdir() if p.is_dir() and p.name.startswith("gen_"))
         return done[-1] if done else None
 
+    def completed_generations(self) -> int:
+        """Generations of the latest commit (0: none yet, or PT-FT's pre-training only)."""
+        checkpoint = self.latest_checkpoint()
+        if checkpoint is None:
+            return 0
+        return int(json.loads((checkpoint / "loop.json").read_text())["generation"])
+
     def commit(
         self,
         generation: int,

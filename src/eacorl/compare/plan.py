@@ -7,7 +7,6 @@ generations (it was killed, or is still being written by another process), and `
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -71,11 +70,4 @@ def run_status(spec: RunSpec) -> Status:
             f"run folder '{spec.folder}' holds a run with another config than this comparison's; "
             "repeat the comparison with the same task, preset and overrides, or choose another --out"
         )
-    return "done" if completed_generations(spec.folder) >= spec.cfg.cmaes.generations else "resume"
-
-
-def completed_generations(folder: Path) -> int:
-    checkpoint = RunStore(folder).latest_checkpoint()
-    if checkpoint is None:
-        return 0
-    return int(json.loads((checkpoint / "loop.json").read_text())["generation"])
+    return "done" if store.completed_generations() >= spec.cfg.cmaes.generations else "resume"
