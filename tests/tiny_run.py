@@ -10,6 +10,7 @@ TINY_OVERRIDES = [
     "codesign.base_iterations=3",
     "codesign.adaptation_iterations=2",
     "codesign.pretrain_resample_interval=2",
+    "codesign.penalty_curriculum_iterations=1",  # the ramp runs (the quick preset has one)
     "ppo.actor_hidden_dims=[16]",
     "ppo.critic_hidden_dims=[16]",
 ]

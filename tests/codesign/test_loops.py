@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from eacorl.codesign import RunStore, run_codesign
-from eacorl.codesign.loop import pretrain_iterations
 from eacorl.config import load_config
 from eacorl.design.design_space import DesignGroup, DesignSpace
 
@@ -26,6 +25,7 @@ def _cfg(method: str, generations: int = 30, **extra):
         "codesign.base_iterations=100",
         "codesign.adaptation_iterations=20",
         "codesign.pretrain_resample_interval=30",
+        "codesign.penalty_curriculum_iterations=50",
         "seed=4",
     ]
     overrides += [f"{k}={v}" for k, v in extra.items()]
@@ -71,7 +71,7 @@ def test_pt_ft_always_fine_tunes_the_same_frozen_policy(tmp_path, space, quadrat
     trainer = quadratic_trainer(noise=0.5)
     cfg = _cfg("pt-ft", generations=8)
     result = run_codesign(cfg, space, trainer, RunStore(tmp_path))
-    chunks = -(-pretrain_iterations(cfg) // cfg.codesign.pretrain_resample_interval)
+    chunks = -(-cfg.codesign.pretrain_iterations // cfg.codesign.pretrain_resample_interval)
     pretrain_ids = list(range(chunks))
     assert trainer.trained_from[:chunks] == [None, *pretrain_ids[:-1]]  # one policy, trained in chunks
     frozen = pretrain_ids[-1]

@@ -59,6 +59,11 @@ def test_overrides_apply_with_types():
         ("design.bounds=[4, 0.5]", "design.bounds: need 0 < lower < upper"),
         ("task_cfg.rewards.chinup=1", "task_cfg.rewards.chinup: unknown field"),
         ("ppo.gamma=1.5", r"ppo.gamma: must lie in \(0, 1\]"),
+        (
+            "codesign.penalty_curriculum_iterations=260",
+            r"codesign.penalty_curriculum_iterations: must lie in "
+            r"\[0, base_iterations - adaptation_iterations = 250\]",
+        ),
         ("cmaes", "must look like section.field=value"),
     ],
 )

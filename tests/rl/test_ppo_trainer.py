@@ -212,3 +212,25 @@ def test_tensorboard_log_continues_across_calls(tmp_path):
     events = EventAccumulator(str(tmp_path))
     events.Reload()
     assert [e.step for e in events.Scalars("Loss/learning_rate")] == [0, 1, 2, 3]
+
+
+class RampRecordingEnv(GearedReachEnv):
+    """GearedReachEnv that records each penalty ramp (start step, ramp steps) the trainer sets."""
+
+    def __init__(self) -> None:
+        super().__init__(num_envs=16)
+        self.ramps: list[tuple[int, int]] = []
+
+    def set_penalty_ramp(self, start_step: int, ramp_steps: int) -> None:
+        self.ramps.append((start_step, ramp_steps))
+
+
+def test_penalty_curriculum_follows_the_policy_iterations_and_ends_at_full_weights() -> None:
+    env = RampRecordingEnv()
+    cfg = toy_ppo_cfg()  # 20 steps per env and iteration
+    trainer = PpoTrainer(env, cfg, log_dir=None, seed=0, penalty_curriculum_iterations=3)
+    first = trainer.train(None, DESIGNS, 2, 1e-3, seed=0).policy
+    second = trainer.train(first, DESIGNS, 2, 1e-3, seed=1).policy  # continues the ramp at iteration 2
+    trainer.train(second, DESIGNS, 1, 1e-4, seed=2)  # past the ramp: full weights from the start
+    assert env.ramps == [(0, 60), (0, 0), (40, 60), (0, 0), (80, 60), (0, 0)]
+    assert second.state["iter"] == 4

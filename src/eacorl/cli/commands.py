@@ -93,6 +93,7 @@ def _run(cfg: RunCfg, out: Path, design_map: DesignMap, env: Any) -> int:
         device=cfg.device,
         seed=cfg.seed,
         print_every=PRINT_EVERY,
+        penalty_curriculum_iterations=cfg.codesign.penalty_curriculum_iterations,
     )
     print(
         f"eacorl: {cfg.codesign.method} on {cfg.task}, {cfg.cmaes.generations} generations of "

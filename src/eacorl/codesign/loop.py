@@ -59,11 +59,6 @@ def planned_iterations(cfg: RunCfg) -> int:
     return cfg.codesign.base_iterations + (cfg.cmaes.generations - 1) * cfg.codesign.adaptation_iterations
 
 
-def pretrain_iterations(cfg: RunCfg) -> int:
-    """PPO iterations of PT-FT's universal pre-training, so that both methods get the same budget."""
-    return max(1, cfg.codesign.base_iterations - cfg.codesign.adaptation_iterations)
-
-
 def run_codesign(
     cfg: RunCfg,
     space: DesignSpace,
@@ -170,7 +165,7 @@ def _pretrain_universal(
 ) -> Policy:
     """PT-FT's base policy: PPO over designs redrawn uniformly across the whole design space."""
     rng = np.random.default_rng(cfg.seed)
-    total = pretrain_iterations(cfg)
+    total = cfg.codesign.pretrain_iterations
     policy: Policy | None = None
     done = 0
     while done < total:

@@ -74,6 +74,17 @@ class CodesignCfg:
     pretrain_resample_interval: int = (
         50  # PT-FT: PPO iterations between redraws of its universal design sample
     )
+    # Penalty curriculum (Hwangbo et al. 2019; off in the original, 0): the task's regularisation penalties
+    # ramp linearly from 0 to their full weights over a fresh policy's first iterations, so that a short
+    # training finds the motion before the costs of moving are paid in full. Adaptation and every fitness
+    # evaluation use the full weights; the same ramp for every method (it must end before the shortest
+    # pre-training, PT-FT's base - adaptation iterations).
+    penalty_curriculum_iterations: int = 0
+
+    @property
+    def pretrain_iterations(self) -> int:
+        """PPO iterations of PT-FT's universal pre-training, so that every method gets the same budget."""
+        return max(1, self.base_iterations - self.adaptation_iterations)
 
     def __post_init__(self) -> None:
         require(
@@ -93,6 +104,12 @@ class CodesignCfg:
             self.pretrain_resample_interval >= 1,
             "pretrain_resample_interval",
             f"must be at least 1, got {self.pretrain_resample_interval}",
+        )
+        require(
+            0 <= self.penalty_curriculum_iterations <= self.pretrain_iterations,
+            "penalty_curriculum_iterations",
+            f"must lie in [0, base_iterations - adaptation_iterations = {self.pretrain_iterations}] so "
+            f"the ramp ends within every method's pre-training, got {self.penalty_curriculum_iterations}",
         )
 
 

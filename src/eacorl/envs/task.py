@@ -50,6 +50,9 @@ class Task(Protocol):
 
     sites: tuple[str, ...]  # sites whose world positions the env tracks (Frame.site_pos); Robot adds sensors
     reward_weights: Mapping[str, float]  # term name -> weight w_i of R = sum_i w_i r_i (dt scaling included)
+    # Regularisation terms (smoothness, effort, limits): the ones a penalty curriculum ramps in, never the
+    # terms that define the task (CodesignCfg.penalty_curriculum_iterations).
+    penalty_terms: tuple[str, ...]
     action_scale: float  # rad (or m) of position target per unit action
     velocity_scale: float  # rad/s (or m/s) of velocity target per unit action
     clip_actions: float  # raw actions are clipped to +-clip_actions (NaN actions become 0)

@@ -56,6 +56,7 @@ class CodesignVecEnv(VecEnv):
         self._episode_sums = {name: np.zeros(n) for name in task.reward_weights}
         self._episode_success = np.zeros(n, dtype=bool)
         self._episode_max: dict[str, np.ndarray] = {}
+        self.set_penalty_ramp(0, 0)
         self.set_designs(sim.designs)
 
     @property
@@ -66,6 +67,18 @@ class CodesignVecEnv(VecEnv):
     def seed(self, seed: int) -> None:
         """Reseed the reset noise; with the same seed the env repeats itself exactly."""
         self._rng = np.random.default_rng(seed)
+
+    def set_penalty_ramp(self, start_step: int, ramp_steps: int) -> None:
+        """Scale the task's penalty_terms by min(1, (start_step + s) / ramp_steps) at the s-th step from now.
+
+        ramp_steps = 0: full weights (the default, and what evaluations use).
+        """
+        self._ramp_step = start_step
+        self._ramp_steps = ramp_steps
+
+    @property
+    def penalty_scale(self) -> float:
+        return 1.0 if self._ramp_steps == 0 else min(1.0, self._ramp_step / self._ramp_steps)
 
     def set_designs(self, designs: np.ndarray) -> None:
         """Run designs [n_designs, G] from now on (N must be a multiple of n_designs); resets every env."""
@@ -107,7 +120,11 @@ class CodesignVecEnv(VecEnv):
             success = task.success(frame) & ~blown_up
             metrics = task.episode_metrics(frame)
         reward = np.zeros(self.num_envs)
+        penalty_scale = self.penalty_scale
+        self._ramp_step += 1
         for name, weight in task.reward_weights.items():
+            if name in task.penalty_terms:
+                weight *= penalty_scale
             weighted = np.where(blown_up, 0.0, weight * terms[name])
             reward += weighted
             self._episode_sums[name] += weighted
@@ -126,6 +143,7 @@ class CodesignVecEnv(VecEnv):
         log: dict[str, float] = {
             "Metrics/nan_resets": float(nan_count),
             "Metrics/nan_resets_total": float(self.nan_resets),
+            "Metrics/penalty_scale": penalty_scale,
         }
         done_ids = np.flatnonzero(dones)
         extras: dict[str, Any] = {

@@ -154,8 +154,10 @@ class PpoTrainer:
         device: str = "cpu",
         seed: int = 0,
         print_every: int = 0,
+        penalty_curriculum_iterations: int = 0,
     ) -> None:
         self.env = env
+        self.penalty_curriculum_iterations = penalty_curriculum_iterations
         self.device = device
         self.seed = seed
         cfg = runner_cfg(ppo_cfg)
@@ -208,9 +210,19 @@ class PpoTrainer:
         logger.start_run()
         # learn() leaves the counter at the last iteration done, not the next one: set it ourselves.
         self.runner.current_learning_iteration = self._logged_iterations
-        # set_designs reset every env at once; random initial episode lengths spread the episode ends over
-        # the iterations (as legged_gym/Isaac Lab do), so each PPO batch mixes episode phases.
-        self.runner.learn(iterations, init_at_random_ep_len=True)
+        # The penalty curriculum follows the policy's own iteration count (a snapshot's "iter"), so PT-FT's
+        # pre-training in chunks ramps as one run does, and adaptation (past the ramp) runs at full weights.
+        steps_per_iteration = self.runner.cfg["num_steps_per_env"]
+        ramp_steps = self.penalty_curriculum_iterations * steps_per_iteration
+        if ramp_steps:
+            self.env.set_penalty_ramp(start.state["iter"] * steps_per_iteration, ramp_steps)
+        try:
+            # set_designs reset every env at once; random initial episode lengths spread the episode ends
+            # over the iterations (as legged_gym/Isaac Lab do), so each PPO batch mixes episode phases.
+            self.runner.learn(iterations, init_at_random_ep_len=True)
+        finally:
+            if ramp_steps:
+                self.env.set_penalty_ramp(0, 0)
         self._logged_iterations += iterations
         if logger.writer is not None:
             logger.writer.close()  # learn() opens a new writer each call and never closes a SummaryWriter

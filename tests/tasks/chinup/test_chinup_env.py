@@ -112,3 +112,26 @@ def test_same_seed_same_observations(chinup_env: Build) -> None:
     first = run(7)
     assert torch.equal(first, run(7))
     assert not torch.equal(first, run(8))
+
+
+def test_penalty_ramp_scales_only_the_penalty_terms(chinup_env: Build) -> None:
+    env = chinup_env(num_envs=4, designs=2)
+    task = env.task
+    actions = torch.from_numpy(np.random.default_rng(0).normal(0, 1.0, (6, 4, 34)).astype(np.float32))
+    env.set_penalty_ramp(0, 4)
+    scales = []
+    for k in range(6):
+        _, rewards, _, extras = env.step(actions[k])
+        scales.append(extras["log"]["Metrics/penalty_scale"])
+        terms = task.reward_terms(env._frame())
+        scale = min(1.0, k / 4)
+        expected = sum(
+            w * (scale if name in task.penalty_terms else 1.0) * terms[name]
+            for name, w in task.reward_weights.items()
+        )
+        np.testing.assert_allclose(rewards.numpy(), expected, rtol=1e-5, atol=1e-6)
+    assert scales == [0.0, 0.25, 0.5, 0.75, 1.0, 1.0]
+    assert sum(task.reward_weights[name] * terms[name] for name in task.penalty_terms).min() < 0
+    assert {"hollow_cylinder", "base_position", "chin_up"}.isdisjoint(task.penalty_terms)
+    env.set_penalty_ramp(0, 0)
+    assert env.step(actions[0])[3]["log"]["Metrics/penalty_scale"] == 1.0

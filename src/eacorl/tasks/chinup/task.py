@@ -41,6 +41,17 @@ def projected_gravity(quat: np.ndarray) -> np.ndarray:
 
 class ChinupTask:
     sites = SITES
+    # Not hollow_cylinder and base_position: they say what the task is (hands apart, body under the bar).
+    penalty_terms = (
+        "joint_regularisation",
+        "orientation",
+        "torque",
+        "joint_acceleration",
+        "action_rate",
+        "joint_position_limit",
+        "joint_velocity_limit",
+        "joint_torque_limit",
+    )
 
     def __init__(self, cfg: ChinupCfg, robot: Robot, dt: float) -> None:
         self.cfg = cfg

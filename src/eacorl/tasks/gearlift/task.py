@@ -40,6 +40,7 @@ def joint_reward_terms(cfg: GearliftCfg, q: np.ndarray, stops: np.ndarray) -> di
 
 class GearliftTask:
     sites = SITES
+    penalty_terms = ()  # both terms measure the task itself
 
     def __init__(self, cfg: GearliftCfg, robot: Robot, dt: float) -> None:
         self.cfg = cfg

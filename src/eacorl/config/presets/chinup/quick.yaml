@@ -1,6 +1,14 @@
 # A scaled-down chin-up co-design that finishes on a 2-core CPU in under 20 minutes. Same method and code
 # path as `paper`: 10 generations of 8 designs, 32 rollouts per design, a 300-iteration base policy and
 # 50 adaptation iterations per generation.
+#
+# At this budget the original reward (the `paper` preset) only teaches the robot to hang still: its
+# regularisation penalties (torque, joint acceleration, limits, ...) make every exploratory pull cost more
+# than the chin-up term pays for the height gained. So this preset (README, "Where the chin-up stands"):
+#   - weighs the eight regularisation terms at 1/10 of the original (the task terms chin_up,
+#     hollow_cylinder and base_position keep theirs); its fitness is therefore not comparable with `paper`;
+#   - ramps those penalties in over the base policy's first 200 iterations (penalty curriculum);
+#   - explores with larger moves: policy noise 0.5 (std) on targets of 1 rad per unit action.
 cmaes:
   population_size: 8
   generations: 10
@@ -11,8 +19,21 @@ ppo:
   actor_hidden_dims: [128, 64]
   critic_hidden_dims: [128, 64]
   num_learning_epochs: 4   # large batches (6144 samples): four epochs keep the update under the sim's cost
+  init_noise_std: 0.5
 codesign:
   base_iterations: 300
   adaptation_iterations: 50
   adaptation_learning_rate: 1.0e-4   # 10x the paper's: 50 iterations must be enough to adapt
   pretrain_resample_interval: 25
+  penalty_curriculum_iterations: 200
+task_cfg:
+  action_scale: 1.0
+  rewards:
+    joint_regularisation: -0.5
+    orientation: -0.5
+    torque: -1.0e-6
+    joint_acceleration: -1.0e-6
+    action_rate: -1.0e-4
+    joint_position_limit: -0.2
+    joint_velocity_limit: -0.2
+    joint_torque_limit: -0.2
