@@ -7,7 +7,8 @@
   `decimation` physics substeps -> observations -> rewards -> resets) with `--designs` designs, random
   actions (the policy network is not timed).
 - env_vs_raw_ratio = env / raw physics steps per second (target >= 0.75).
-- grip_vs_ring_cost_ratio = time per physics step of the grip model / the collision-ring model, both
+- grip_vs_ring_cost_ratio = time per physics step of the grip model / the collision-ring model (median of
+  `--rounds` interleaved timings), both
   driven by the same control sequence (an arm pull about home) from the same start states: the WHOLE
   step, robot included (target <= 0.5).
 - grip_vs_ring_marginal_cost_ratio = (t_grip - t_nograsp) / (t_ring - t_nograsp): the cost of the grip
@@ -21,6 +22,7 @@ from __future__ import annotations
 import argparse
 import os
 import time
+from collections.abc import Callable
 
 import mujoco
 import mujoco.rollout
@@ -57,7 +59,8 @@ def raw_physics(robot: Robot, num_envs: int, total_steps: int, chunk: int, nthre
     return num_envs * chunk * calls / (time.perf_counter() - start)
 
 
-def env_throughput(args: argparse.Namespace) -> tuple[float, float]:
+def env_throughput(args: argparse.Namespace) -> Callable[[], float]:
+    """A timer of the full environment: each call returns policy steps/s over `args.steps` steps."""
     cfg = RunCfg(
         env=EnvCfg(num_envs=args.num_envs, num_threads=args.threads),
         cmaes=CmaesCfg(population_size=args.designs, parents=1),
@@ -69,15 +72,18 @@ def env_throughput(args: argparse.Namespace) -> tuple[float, float]:
         rng.normal(0.0, 0.3, (args.steps, args.num_envs, env.num_actions)).astype(np.float32)
     )
     env.step(actions[0])  # warm-up
-    start = time.perf_counter()
-    for t in range(args.steps):
-        env.step(actions[t])
-    policy_steps = args.num_envs * args.steps / (time.perf_counter() - start)
-    return policy_steps * env.sim.decimation, policy_steps
+
+    def policy_steps_per_s() -> float:
+        start = time.perf_counter()
+        for t in range(args.steps):
+            env.step(actions[t])
+        return args.num_envs * args.steps / (time.perf_counter() - start)
+
+    return policy_steps_per_s
 
 
 def time_per_step(robot: Robot, num_envs: int, nstep: int, nthread: int) -> float:
-    """Seconds per physics step under an open-loop elbow/shoulder pull about home, best of 3."""
+    """Seconds per physics step under an open-loop elbow/shoulder pull about home (one rollout call)."""
     m = robot.model
     runner = mujoco.rollout.Rollout(nthread=nthread)
     data = [mujoco.MjData(m) for _ in range(nthread)]
@@ -91,12 +97,9 @@ def time_per_step(robot: Robot, num_envs: int, nstep: int, nthread: int) -> floa
     control = np.broadcast_to(
         robot.control(q_target, np.zeros_like(q_target)), (num_envs, nstep, m.nu)
     ).copy()
-    best = np.inf
-    for _ in range(3):
-        start = time.perf_counter()
-        runner.rollout([m] * num_envs, data, state, control)
-        best = min(best, time.perf_counter() - start)
-    return best / (num_envs * nstep)
+    start = time.perf_counter()
+    runner.rollout([m] * num_envs, data, state, control)
+    return (time.perf_counter() - start) / (num_envs * nstep)
 
 
 def nograsp_robot(ring: Robot) -> Robot:
@@ -125,6 +128,9 @@ def main() -> None:
     parser.add_argument(
         "--grip-steps", type=int, default=100, help="physics steps of the grip/ring comparison"
     )
+    parser.add_argument(
+        "--rounds", type=int, default=7, help="interleaved timing rounds; medians are printed"
+    )
     parser.add_argument("--threads", type=int, default=0, help="rollout threads; 0 = every core")
     args = parser.parse_args()
     nthread = args.threads or os.cpu_count() or 1
@@ -135,22 +141,40 @@ def main() -> None:
     print(f"cores: {nthread}")
     print(f"num_envs: {args.num_envs}")
     print(f"designs: {args.designs}")
-    raw = raw_physics(grip, args.num_envs, args.steps * decimation, args.raw_chunk, nthread)
-    print(f"raw_physics_steps_per_s: {raw:.0f}")
-    env_physics, env_policy = env_throughput(args)
-    print(f"env_physics_steps_per_s: {env_physics:.0f}")
-    print(f"env_policy_steps_per_s: {env_policy:.0f}")
-    print(f"env_vs_raw_ratio: {env_physics / raw:.3f}")
+    env_policy_steps_per_s = env_throughput(args)
+    # Timings drift by 10-20 % between seconds here: raw and env are timed in interleaved rounds, the
+    # grip/ring/no-grasp models below likewise, and every figure is a median over the rounds (ratios:
+    # of per-round ratios, both measured at the same moment).
+    raw, env_policy = np.array(
+        [
+            (
+                raw_physics(grip, args.num_envs, args.steps * decimation, args.raw_chunk, nthread),
+                env_policy_steps_per_s(),
+            )
+            for _ in range(args.rounds)
+        ]
+    ).T
+    env_physics = env_policy * decimation
+    print(f"raw_physics_steps_per_s: {np.median(raw):.0f}")
+    print(f"env_physics_steps_per_s: {np.median(env_physics):.0f}")
+    print(f"env_policy_steps_per_s: {np.median(env_policy):.0f}")
+    print(f"env_vs_raw_ratio: {np.median(env_physics / raw):.3f}")
 
     ring = Robot(design_map, design_map.model_path.with_name(RING_MODEL), sites=SITES)
-    t_grip = time_per_step(grip, args.num_envs, args.grip_steps, nthread)
-    t_ring = time_per_step(ring, args.num_envs, args.grip_steps, nthread)
-    t_none = time_per_step(nograsp_robot(ring), args.num_envs, args.grip_steps, nthread)
-    print(f"grip_us_per_step: {t_grip * 1e6 * nthread:.2f}")
-    print(f"ring_us_per_step: {t_ring * 1e6 * nthread:.2f}")
-    print(f"nograsp_us_per_step: {t_none * 1e6 * nthread:.2f}")
-    print(f"grip_vs_ring_cost_ratio: {t_grip / t_ring:.3f}")
-    print(f"grip_vs_ring_marginal_cost_ratio: {(t_grip - t_none) / (t_ring - t_none):.3f}")
+    models = {"grip": grip, "ring": ring, "nograsp": nograsp_robot(ring)}
+    for model in models.values():  # warm-up: a process's first rollout calls run markedly slower
+        time_per_step(model, args.num_envs, args.grip_steps, nthread)
+    rounds = np.array(
+        [
+            [time_per_step(model, args.num_envs, args.grip_steps, nthread) for model in models.values()]
+            for _ in range(args.rounds)
+        ]
+    )
+    t_grip, t_ring, t_none = rounds.T
+    for name, times in zip(models, rounds.T, strict=True):
+        print(f"{name}_us_per_step: {np.median(times) * 1e6 * nthread:.2f}")
+    print(f"grip_vs_ring_cost_ratio: {np.median(t_grip / t_ring):.3f}")
+    print(f"grip_vs_ring_marginal_cost_ratio: {np.median((t_grip - t_none) / (t_ring - t_none)):.3f}")
 
 
 if __name__ == "__main__":

@@ -25,7 +25,7 @@
       <default class="shoulder3"><joint armature="0.02"/></default>
       <default class="elbow"><joint armature="0.03"/></default>
       <default class="wrist"><joint armature="0.01"/></default>
-      <default class="foot"><geom type="box" contype="1" conaffinity="0" group="0" friction="1.0 0.01 0.001" rgba="0.3 0.3 0.35 1"/></default>
+      <default class="foot"><geom type="capsule" contype="1" conaffinity="0" group="0" friction="1.0 0.01 0.001" rgba="0.3 0.3 0.35 1"/></default>
       <default class="body_bar"><geom contype="2" conaffinity="0" group="0"/></default>
       <!-- ring model: the hand's hollow cylinder collides with the bar only -->
       <default class="ring"><geom type="capsule" size="0.008" contype="4" conaffinity="0" group="0" friction="0.5 0.005 0.0001" rgba="0.9 0.6 0.1 1"/></default>
