@@ -4,8 +4,9 @@
 
 Both figures use the preset's environments and the quick preset's network: the environment alone is
 stepped with random actions; training runs rsl_rl's PPO for a few iterations through PpoTrainer, counting
-environment steps over the wall time of collection and update. Prints `name: value` lines, ending with
-`train_vs_env_ratio: X` (target X >= 0.6).
+environment steps over the wall time of collection and update. The two are timed in interleaved rounds
+and reported as medians (the ratio: the median of the per-round ratios). Prints `name: value` lines,
+ending with `train_vs_env_ratio: X` (target X >= 0.6).
 """
 
 from __future__ import annotations
@@ -28,7 +29,8 @@ def main() -> None:
     )
     parser.add_argument("--task", default="chinup")
     parser.add_argument("--preset", default="quick")
-    parser.add_argument("--iterations", type=int, default=5, help="PPO iterations timed (after one warm-up)")
+    parser.add_argument("--iterations", type=int, default=5, help="PPO iterations timed per round")
+    parser.add_argument("--rounds", type=int, default=5, help="interleaved env/training rounds (medians)")
     parser.add_argument("overrides", nargs="*", help="config overrides, e.g. env.num_envs=128")
     args = parser.parse_args()
 
@@ -40,31 +42,34 @@ def main() -> None:
     trainer = PpoTrainer(env, cfg.ppo, log_dir=None, device=cfg.device, seed=0)
     steps_per_iteration = env.num_envs * cfg.ppo.num_steps_per_env
 
-    env.set_designs(designs)
     generator = torch.Generator().manual_seed(0)
     actions = [torch.randn(env.num_envs, env.num_actions, generator=generator) for _ in range(8)]
-    env.step(actions[0])  # warm-up
     n_steps = cfg.ppo.num_steps_per_env * args.iterations
-    start = time.perf_counter()
-    for k in range(n_steps):
-        env.step(actions[k % len(actions)])
-    env_seconds = time.perf_counter() - start
-    env_rate = n_steps * env.num_envs / env_seconds
-
     policy = trainer.train(None, designs, 1, cfg.ppo.learning_rate, seed=0).policy  # warm-up
-    start = time.perf_counter()
-    trainer.train(policy, designs, args.iterations, cfg.ppo.learning_rate, seed=1)
-    train_seconds = time.perf_counter() - start
-    train_rate = args.iterations * steps_per_iteration / train_seconds
+    # This machine's speed drifts by 10-20 % within seconds: time env and training in interleaved rounds.
+    env_rates, train_rates = [], []
+    for round_index in range(args.rounds):
+        env.set_designs(designs)
+        start = time.perf_counter()
+        for k in range(n_steps):
+            env.step(actions[k % len(actions)])
+        env_rates.append(n_steps * env.num_envs / (time.perf_counter() - start))
+        start = time.perf_counter()
+        trainer.train(policy, designs, args.iterations, cfg.ppo.learning_rate, seed=1 + round_index)
+        train_rates.append(args.iterations * steps_per_iteration / (time.perf_counter() - start))
+    env_rate, train_rate = float(np.median(env_rates)), float(np.median(train_rates))
+    ratio = float(np.median(np.array(train_rates) / np.array(env_rates)))
 
     print(f"task: {cfg.task}")
     print(f"num_envs: {env.num_envs}")
     print(f"designs: {len(designs)}")
     print(f"actor_hidden_dims: {list(cfg.ppo.actor_hidden_dims)}")
-    print(f"torch_threads: {torch.get_num_threads()}")
+    print(f"torch_threads: {cfg.ppo.torch_threads}")
+    print(f"update_torch_threads: {trainer.runner.alg.update_threads}")
     print(f"env_policy_steps_per_s: {env_rate:.1f}")
     print(f"train_policy_steps_per_s: {train_rate:.1f}")
-    print(f"train_vs_env_ratio: {train_rate / env_rate:.3f}")
+    print(f"rounds: {args.rounds}")
+    print(f"train_vs_env_ratio: {ratio:.3f}")
 
 
 if __name__ == "__main__":

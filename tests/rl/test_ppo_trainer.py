@@ -234,3 +234,23 @@ def test_penalty_curriculum_follows_the_policy_iterations_and_ends_at_full_weigh
     trainer.train(second, DESIGNS, 1, 1e-4, seed=2)  # past the ramp: full weights from the start
     assert env.ramps == [(0, 60), (0, 0), (40, 60), (0, 0), (80, 60), (0, 0)]
     assert second.state["iter"] == 4
+
+
+def test_update_runs_on_its_own_thread_count_and_collection_on_one(monkeypatch) -> None:
+    from rsl_rl.algorithms import PPO
+
+    update_threads: list[int] = []
+    parent_update = PPO.update
+
+    def recording_update(self):
+        update_threads.append(torch.get_num_threads())
+        return parent_update(self)
+
+    monkeypatch.setattr(PPO, "update", recording_update)
+    cfg = toy_ppo_cfg()
+    cfg.update_torch_threads = 2
+    trainer = PpoTrainer(GearedReachEnv(num_envs=16), cfg, log_dir=None, seed=0)
+    trainer.train(None, DESIGNS, iterations=2, learning_rate=1e-3, seed=0)
+    assert update_threads == [2, 2]
+    assert torch.get_num_threads() == cfg.torch_threads == 1  # restored for the next collection
+    assert runner_cfg(cfg)["algorithm"]["update_threads"] == 2

@@ -136,9 +136,11 @@ class PpoCfg:
     design_latent_dim: int = 16
     activation: Literal["elu", "relu", "tanh", "selu", "lrelu"] = "elu"
     empirical_normalization: bool = True
-    # CPU threads of the networks. The MLPs are small: one thread is fastest, and more threads spin against
-    # MuJoCo's rollout threads for the same cores (65 ms against 1.7 ms per update step seen on 2 cores).
+    # CPU threads of the networks while collecting: the batches are small, so one thread is fastest, and
+    # more spin against MuJoCo's rollout threads for the same cores (65 ms against 1.7 ms per step seen).
     torch_threads: int = 1
+    # CPU threads of the PPO update, which runs alone on large batches; 0 = every core.
+    update_torch_threads: int = 0
 
     def __post_init__(self) -> None:
         for name in (
@@ -151,6 +153,11 @@ class PpoCfg:
             require(getattr(self, name) >= 1, name, f"must be at least 1, got {getattr(self, name)}")
         for name in ("learning_rate", "desired_kl", "clip_param", "max_grad_norm", "init_noise_std"):
             require(getattr(self, name) > 0, name, f"must be positive, got {getattr(self, name)}")
+        require(
+            self.update_torch_threads >= 0,
+            "update_torch_threads",
+            f"must be 0 (every core) or more, got {self.update_torch_threads}",
+        )
         for name in ("gamma", "lam"):
             require(0.0 < getattr(self, name) <= 1.0, name, f"must lie in (0, 1], got {getattr(self, name)}")
         for name in ("actor_hidden_dims", "critic_hidden_dims", "design_encoder_dims"):

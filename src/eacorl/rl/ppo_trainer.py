@@ -32,6 +32,7 @@ from eacorl.codesign.trainer import Evaluation, Policy, TrainResult
 from eacorl.utils.atomic import atomic_write
 
 MODEL_CLASS = "eacorl.rl.design_aware_model:DesignAwareMLPModel"
+ALGORITHM_CLASS = "eacorl.rl.threaded_update_ppo:ThreadedUpdatePPO"
 
 # rsl_rl checkpoints to the log dir every `save_interval` iterations and at the end of every learn() call;
 # the end-of-call checkpoint is enough here (the co-design loops save their own policies).
@@ -59,7 +60,8 @@ def runner_cfg(ppo: Any) -> dict:
         # The trainer appends "privileged" to the critic's groups when the env provides it.
         "obs_groups": {"actor": ["policy", "design"], "critic": ["policy", "design"]},
         "algorithm": {
-            "class_name": "rsl_rl.algorithms:PPO",
+            "class_name": ALGORITHM_CLASS,
+            "update_threads": p["update_torch_threads"],
             "learning_rate": p["learning_rate"],
             "schedule": p["schedule"],
             "desired_kl": p["desired_kl"],

@@ -31,6 +31,7 @@ def test_home_frame_costs_nothing(home: tuple[ChinupTask, Frame]) -> None:
     terms = task.reward_terms(frame)
     assert set(terms) == set(ChinupRewardWeights().names())
     for name in (
+        "head_height",
         "hollow_cylinder",
         "base_position",
         "joint_regularisation",
@@ -103,6 +104,15 @@ def test_cylinder_base_and_orientation_terms(home: tuple[ChinupTask, Frame]) -> 
     np.testing.assert_allclose(terms["base_position"], [0.0, 20.0])
     np.testing.assert_allclose(terms["orientation"], [0.0, np.sin(tilt) ** 2], atol=1e-12)
     np.testing.assert_allclose(projected_gravity(qpos[:1, 3:7]), [[0.0, 0.0, -1.0]])
+
+
+def test_head_height_is_the_rise_above_home(home: tuple[ChinupTask, Frame]) -> None:
+    task, frame = home
+    sites = frame.site_pos.copy()
+    sites[0, 0, 2] += 0.3  # head 0.3 m above its home height
+    sites[1, 0, 2] -= 0.2  # head lower than at home: no reward, no penalty
+    np.testing.assert_allclose(task.reward_terms(replace(frame, site_pos=sites))["head_height"], [0.3, 0.0])
+    assert task.reward_weights["head_height"] == 0.0  # not a term of the original reward
 
 
 def test_terminations_and_success(home: tuple[ChinupTask, Frame]) -> None:

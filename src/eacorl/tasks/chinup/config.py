@@ -13,6 +13,10 @@ class ChinupRewardWeights:
     """Weights w_i of R_t = sum_i w_i r_i; the defaults are the original's."""
 
     chin_up: float = 30.0
+    # Not the original's (0 keeps its reward): the head's rise above its start height, in m. The chin-up
+    # term's exp(-d^2) pays only ~12 % more with the head at the bar than 0.23 m under it; this slope leads
+    # to the swing that takes the head over the bar (README, "Where the chin-up stands").
+    head_height: float = 0.0
     hollow_cylinder: float = -2.0
     base_position: float = -2.0
     joint_regularisation: float = -5.0

@@ -13,13 +13,15 @@ The robot starts standing under the bar at keyframe 'home', hands on the bar; th
   r = sum clip(|tau_pd| - soft * tau_max, 0, 1). The clipped torque could never exceed tau_max, so the term
   would never fire. The PD torque is the one the controller asks for at the state after the policy step.
 
-The other terms are the original's as printed; `torque` is the applied (clipped) torque.
+The other terms are the original's as printed; `torque` is the applied (clipped) torque. `head_height`
+(weight 0 in the original) is the head's rise above its height at 'home': max(0, z_head - z_head_home).
 """
 
 from __future__ import annotations
 
 from dataclasses import asdict
 
+import mujoco
 import numpy as np
 
 from eacorl.design.design_space import DesignError
@@ -66,6 +68,10 @@ class ChinupTask:
         self.start_height = float(robot.home_qpos[self.root + 2])
         self.bar = model.body("bar").pos.copy()  # a child of the world body: its pos is in world coordinates
         self.goal = self.bar + np.array([0.0, 0.0, cfg.goal_above_bar])
+        home = mujoco.MjData(model)
+        home.qpos[:] = robot.home_qpos
+        mujoco.mj_kinematics(model, home)
+        self.home_head_height = float(home.site_xpos[robot.site_ids[_HEAD], 2])
         joints = robot.space.joints
         for left, right, _ in cfg.mirror_pairs:
             for joint in (left, right):
@@ -127,6 +133,7 @@ class ChinupTask:
         soft_tau = self.cfg.soft_torque_limit * frame.tau_max
         return {
             "chin_up": np.exp(-np.sum((head - self.goal) ** 2, axis=1)),
+            "head_height": np.maximum(head[:, 2] - self.home_head_height, 0.0),
             "hollow_cylinder": np.where((cylinder_gap > 0.5) & (cylinder_gap < 0.8), 0.0, 10.0),
             "base_position": np.where(base_ok, 0.0, 20.0),
             "joint_regularisation": np.sum(1.0 - np.exp(-(asymmetry**2)), axis=1),

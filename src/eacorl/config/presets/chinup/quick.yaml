@@ -5,6 +5,9 @@
 # At this budget the original reward (the `paper` preset) only teaches the robot to hang still: its
 # regularisation penalties (torque, joint acceleration, limits, ...) make every exploratory pull cost more
 # than the chin-up term pays for the height gained. So this preset (README, "Where the chin-up stands"):
+#   - adds a head-height term (50 per m the head rises above its start height, not in the original): the
+#     chin-up term's exp(-d^2) pays only ~12 % more with the head at the bar than 0.23 m under it, and
+#     without more slope there the policy pulls to ~0.2 m under the bar and holds instead of swinging over;
 #   - weighs the eight regularisation terms at 1/10 of the original (the task terms chin_up,
 #     hollow_cylinder and base_position keep theirs); its fitness is therefore not comparable with `paper`;
 #   - ramps those penalties in over the base policy's first 200 iterations (penalty curriculum);
@@ -18,7 +21,7 @@ env:
 ppo:
   actor_hidden_dims: [128, 64]
   critic_hidden_dims: [128, 64]
-  num_learning_epochs: 4   # large batches (6144 samples): four epochs keep the update under the sim's cost
+  num_learning_epochs: 3   # large batches (6144 samples): three epochs keep the update under the sim's cost
   init_noise_std: 0.5
 codesign:
   base_iterations: 300
@@ -29,6 +32,7 @@ codesign:
 task_cfg:
   action_scale: 1.0
   rewards:
+    head_height: 50.0
     joint_regularisation: -0.5
     orientation: -0.5
     torque: -1.0e-6
