@@ -139,8 +139,10 @@ class PpoCfg:
     # CPU threads of the networks while collecting: the batches are small, so one thread is fastest, and
     # more spin against MuJoCo's rollout threads for the same cores (65 ms against 1.7 ms per step seen).
     torch_threads: int = 1
-    # CPU threads of the PPO update, which runs alone on large batches; 0 = every core.
-    update_torch_threads: int = 0
+    # CPU threads of the PPO update, which runs alone on large batches; 0 = every core. Every core makes the
+    # quick preset's update ~35 % faster on a machine to itself, but 7-10x slower beside another busy
+    # process (torch's threads wait on the one that lost its core), so the default stays at one.
+    update_torch_threads: int = 1
 
     def __post_init__(self) -> None:
         for name in (

@@ -2,8 +2,9 @@
 
 While collecting, the networks run one small batch per step between MuJoCo's threaded rollouts: one torch
 thread is fastest there, as more spin against MuJoCo's threads for the same cores. The update runs alone,
-on batches of thousands of samples, and is faster on every core (0.19 s -> 0.15 s per quick-preset
-update measured on 2 cores). Select it with
+on batches of thousands of samples, and is faster on every core of a machine that runs nothing else
+(0.19 s -> 0.12-0.15 s per quick-preset update measured on 2 cores; beside one other busy process it is
+7-10x slower instead, as torch's threads wait on the one that lost its core). Select it with
 ``{"class_name": "eacorl.rl.threaded_update_ppo:ThreadedUpdatePPO"}`` as rsl_rl's algorithm.
 """
 

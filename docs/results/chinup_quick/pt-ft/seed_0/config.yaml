@@ -12,11 +12,11 @@ cmaes:
   parents: 4
   initial_mean: 0.2
   initial_sigma: 0.3
-  generations: 5
+  generations: 10
 codesign:
   method: pt-ft
-  base_iterations: 250
-  adaptation_iterations: 40
+  base_iterations: 300
+  adaptation_iterations: 50
   adaptation_learning_rate: 0.0001
   pretrain_resample_interval: 25
   penalty_curriculum_iterations: 200
@@ -25,7 +25,7 @@ ppo:
   learning_rate: 0.001
   schedule: adaptive
   desired_kl: 0.01
-  num_learning_epochs: 4
+  num_learning_epochs: 3
   num_mini_batches: 4
   clip_param: 0.2
   gamma: 0.99
@@ -46,8 +46,9 @@ ppo:
   activation: elu
   empirical_normalization: true
   torch_threads: 1
+  update_torch_threads: 0
 env:
-  num_envs: 128
+  num_envs: 256
   num_threads: 0
   decimation: 4
   episode_length_s: 5.0
@@ -55,6 +56,7 @@ task_cfg:
   grip: constraint
   rewards:
     chin_up: 30.0
+    head_height: 50.0
     hollow_cylinder: -2.0
     base_position: -2.0
     joint_regularisation: -0.5
