@@ -21,10 +21,7 @@ env:
 ppo:
   actor_hidden_dims: [128, 64]
   critic_hidden_dims: [128, 64]
-  # Large batches (6144 samples): 3 epochs of 2 mini-batches keep the update under the sim's cost
-  # (2 epochs lost the chin-up at 300 iterations; 2 mini-batches of 3072 learn it as 4 of 1536 do).
-  num_learning_epochs: 3
-  num_mini_batches: 2
+  num_learning_epochs: 3   # large batches (6144 samples): three epochs keep the update under the sim's cost
   init_noise_std: 0.5
   update_torch_threads: 0  # the update on every core: ~35 % faster alone; set 1 if other jobs share the cores
 codesign:
