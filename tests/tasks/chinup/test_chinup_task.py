@@ -30,19 +30,7 @@ def test_home_frame_costs_nothing(home: tuple[ChinupTask, Frame]) -> None:
     task, frame = home
     terms = task.reward_terms(frame)
     assert set(terms) == set(ChinupRewardWeights().names())
-    for name in (
-        "head_height",
-        "hollow_cylinder",
-        "base_position",
-        "joint_regularisation",
-        "orientation",
-        "torque",
-        "joint_acceleration",
-        "action_rate",
-        "joint_position_limit",
-        "joint_velocity_limit",
-        "joint_torque_limit",
-    ):
+    for name in sorted(set(terms) - {"chin_up"}):  # at rest, at home, hands in the band: nothing else is paid
         np.testing.assert_allclose(terms[name], 0.0, atol=1e-9, err_msg=name)
     # head 0.48 m below and 0.17 m behind the bar, goal 0.15 m above it
     assert 0.6 < terms["chin_up"][0] < 0.7
