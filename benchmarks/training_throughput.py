@@ -3,10 +3,11 @@
     python benchmarks/training_throughput.py [--task chinup] [--preset quick] [--iterations 5]
 
 Both figures use the preset's environments and the quick preset's network: the environment alone is
-stepped with random actions; training runs rsl_rl's PPO for a few iterations through PpoTrainer, counting
-environment steps over the wall time of collection and update. The two are timed in interleaved rounds
-and reported as medians (the ratio: the median of the per-round ratios). Prints `name: value` lines,
-ending with `train_vs_env_ratio: X` (target X >= 0.6).
+stepped with random actions from random episode lengths, as training starts; training runs rsl_rl's PPO
+for a few iterations through PpoTrainer, counting environment steps over the wall time of collection and
+update. The two are timed in interleaved rounds and reported as medians (the ratio: the median of the
+per-round ratios, with their quartiles). Prints `name: value` lines, ending with `train_vs_env_ratio: X`
+(target X >= 0.6).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ def main() -> None:
     parser.add_argument("--task", default="chinup")
     parser.add_argument("--preset", default="quick")
     parser.add_argument("--iterations", type=int, default=5, help="PPO iterations timed per round")
-    parser.add_argument("--rounds", type=int, default=5, help="interleaved env/training rounds (medians)")
+    parser.add_argument("--rounds", type=int, default=15, help="interleaved env/training rounds (medians)")
     parser.add_argument("overrides", nargs="*", help="config overrides, e.g. env.num_envs=128")
     args = parser.parse_args()
 
@@ -50,6 +51,9 @@ def main() -> None:
     env_rates, train_rates = [], []
     for round_index in range(args.rounds):
         env.set_designs(designs)
+        # As training starts every run (PpoTrainer.train): random episode lengths, so episodes end and
+        # reset at training's steady rate instead of all together after the timed window.
+        env.episode_length_buf = torch.randint_like(env.episode_length_buf, high=int(env.max_episode_length))
         start = time.perf_counter()
         for k in range(n_steps):
             env.step(actions[k % len(actions)])
@@ -58,7 +62,8 @@ def main() -> None:
         trainer.train(policy, designs, args.iterations, cfg.ppo.learning_rate, seed=1 + round_index)
         train_rates.append(args.iterations * steps_per_iteration / (time.perf_counter() - start))
     env_rate, train_rate = float(np.median(env_rates)), float(np.median(train_rates))
-    ratio = float(np.median(np.array(train_rates) / np.array(env_rates)))
+    round_ratios = np.array(train_rates) / np.array(env_rates)
+    ratio = float(np.median(round_ratios))
 
     print(f"task: {cfg.task}")
     print(f"num_envs: {env.num_envs}")
@@ -69,6 +74,8 @@ def main() -> None:
     print(f"env_policy_steps_per_s: {env_rate:.1f}")
     print(f"train_policy_steps_per_s: {train_rate:.1f}")
     print(f"rounds: {args.rounds}")
+    first, third = np.quantile(round_ratios, [0.25, 0.75])
+    print(f"train_vs_env_ratio_quartiles: {first:.3f} {third:.3f}")
     print(f"train_vs_env_ratio: {ratio:.3f}")
 
 

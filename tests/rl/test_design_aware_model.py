@@ -56,6 +56,23 @@ def test_forward_backward_reaches_encoder():
     assert critic(obs).shape == (N, 1)
 
 
+@pytest.mark.parametrize("activation", ["elu", "relu", "selu", "lrelu", "tanh"])
+def test_in_place_activations_give_the_out_of_place_values_and_gradients(activation):
+    in_place = _model("critic", activation=activation)
+    assert any(getattr(module, "inplace", False) for module in in_place.mlp) == (activation != "tanh")
+    out_of_place = _model("critic", activation=activation)
+    for module in (*out_of_place.mlp, *out_of_place.design_encoder):
+        if hasattr(module, "inplace"):
+            module.inplace = False
+    obs = _obs()
+    values = [model(obs) for model in (in_place, out_of_place)]
+    torch.testing.assert_close(values[0], values[1])
+    for value in values:
+        value.pow(2).sum().backward()
+    for (name, p), q in zip(in_place.named_parameters(), out_of_place.parameters(), strict=True):
+        torch.testing.assert_close(p.grad, q.grad, msg=name)
+
+
 def test_design_changes_action():
     actor = _model()
     obs = _obs(design=torch.ones(N, G))

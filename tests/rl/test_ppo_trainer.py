@@ -254,3 +254,34 @@ def test_update_runs_on_its_own_thread_count_and_collection_on_one(monkeypatch) 
     assert update_threads == [2, 2]
     assert torch.get_num_threads() == cfg.torch_threads == 1  # restored for the next collection
     assert runner_cfg(cfg)["algorithm"]["update_threads"] == 2
+
+
+def test_cpu_update_runs_a_fused_adam_that_matches_rsl_rls_plain_one() -> None:
+    fused = PpoTrainer(GearedReachEnv(num_envs=16), toy_ppo_cfg(), log_dir=None, seed=0)
+    assert all(group["fused"] for group in fused.runner.alg.optimizer.param_groups)
+    plain = PpoTrainer(GearedReachEnv(num_envs=16), toy_ppo_cfg(), log_dir=None, seed=0)
+    alg = plain.runner.alg
+    alg.optimizer = torch.optim.Adam(alg.optimizer.param_groups[0]["params"], lr=alg.learning_rate)
+    alg._fused_adam = False
+    after_fused = fused.train(None, DESIGNS, 2, 1e-3, seed=0).policy.state["actor_state_dict"]
+    after_plain = plain.train(None, DESIGNS, 2, 1e-3, seed=0).policy.state["actor_state_dict"]
+    start = plain._fresh.state["actor_state_dict"]
+    assert any(not torch.equal(value, start[name]) for name, value in after_plain.items())  # it learnt
+    for name, value in after_plain.items():
+        torch.testing.assert_close(after_fused[name], value, rtol=1e-4, atol=1e-5)
+
+
+def test_a_plain_adam_checkpoint_is_restored_into_the_fused_adam() -> None:
+    trainer = PpoTrainer(GearedReachEnv(num_envs=16), toy_ppo_cfg(), log_dir=None, seed=0)
+    policy = trainer.train(None, DESIGNS, 1, 1e-3, seed=0).policy
+    written_by_plain_adam = copy.deepcopy(policy.state)
+    for group in written_by_plain_adam["optimizer_state_dict"]["param_groups"]:
+        group["fused"] = None
+    trainer.train(Policy(written_by_plain_adam), DESIGNS, 1, 1e-3, seed=1)
+    optimizer = trainer.runner.alg.optimizer
+    assert all(group["fused"] for group in optimizer.param_groups)
+    # Adam's state went on from the checkpoint's: its step count grew by one update's gradient steps.
+    alg = trainer.runner.alg
+    restored_step = written_by_plain_adam["optimizer_state_dict"]["state"][0]["step"]
+    steps_per_update = alg.num_learning_epochs * alg.num_mini_batches
+    assert optimizer.state_dict()["state"][0]["step"] == restored_step + steps_per_update

@@ -46,6 +46,12 @@ class DesignAwareMLPModel(MLPModel):
             obs, obs_groups, obs_set, output_dim, hidden_dims, activation, obs_normalization, distribution_cfg
         )
         self.design_encoder = MLP(self.design_dim, design_latent_dim, design_encoder_dims, activation)
+        # Each activation only reads the fresh output of the Linear before it: computed in place it saves an
+        # allocation per layer, and ELU's backward then reads its output instead of recomputing exp (about
+        # 4 % of a quick-preset update on CPU; the same function, gradients equal to float rounding).
+        for module in (*self.mlp, *self.design_encoder):
+            if hasattr(module, "inplace"):  # ELU, ReLU, SELU, LeakyReLU (Tanh computes out of place)
+                module.inplace = True
 
     def get_latent(
         self, obs: TensorDict, masks: torch.Tensor | None = None, hidden_state: HiddenState = None

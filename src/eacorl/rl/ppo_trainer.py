@@ -32,7 +32,7 @@ from eacorl.codesign.trainer import Evaluation, Policy, TrainResult
 from eacorl.utils.atomic import atomic_write
 
 MODEL_CLASS = "eacorl.rl.design_aware_model:DesignAwareMLPModel"
-ALGORITHM_CLASS = "eacorl.rl.threaded_update_ppo:ThreadedUpdatePPO"
+ALGORITHM_CLASS = "eacorl.rl.cpu_update_ppo:CpuUpdatePPO"
 
 # rsl_rl checkpoints to the log dir every `save_interval` iterations and at the end of every learn() call;
 # the end-of-call checkpoint is enough here (the co-design loops save their own policies).
