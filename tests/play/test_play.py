@@ -17,6 +17,7 @@ from matplotlib import image
 
 from eacorl.cli.main import main
 from eacorl.play.headless import default_gl_backend
+from eacorl.play.session import PlaySession
 
 TINY = [
     "cmaes.generations=1",
@@ -73,3 +74,20 @@ def test_play_writes_an_mp4_and_a_filmstrip(tmp_path: Path) -> None:
 def test_play_names_a_run_without_a_policy(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["play", str(tmp_path), "--video", str(tmp_path / "x.mp4")]) == 2
     assert "config file" in capsys.readouterr().err
+
+
+def test_playback_ends_an_episode_on_its_last_pose_not_the_reset_one(tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    assert main(["codesign", "--task", "gearlift", "--preset", "default", "--out", str(run), *TINY]) == 0
+    session = PlaySession(run)
+    for _ in range(session.episode_steps - 1):
+        session.step()
+    last_time, last_qpos = session.data.time, session.data.qpos.copy()
+    assert last_time == pytest.approx((session.episode_steps - 1) * session.dt)
+    session.step()  # ends the episode: the env resets environment 0 to its start, at time 0
+    assert session.episode_done
+    assert session.env.sim.state[0, 0] == 0.0  # mjSTATE_FULLPHYSICS rows begin with the time
+    assert session.data.time == last_time
+    assert (session.data.qpos == last_qpos).all()
+    session.step()  # the next episode is drawn again from its first step
+    assert session.data.time == pytest.approx(session.dt)

@@ -32,7 +32,11 @@ def play_offscreen(
     size: tuple[int, int] = (640, 480),
     camera: str | None = None,
 ) -> Played:
-    """Render frames t = 0, dt, ..., steps * dt of environment 0; only those needed are drawn."""
+    """Render environment 0 after each of policy steps 0..steps; only the frames needed are drawn.
+
+    Each filmstrip frame is labelled with the drawn state's own time: a step that ended an episode draws
+    that episode's last pose (PlaySession.step), one step earlier than the step's count.
+    """
     width, height = size
     strip_at = set(np.linspace(0, steps, min(strip_frames, steps + 1)).round().astype(int).tolist())
     strip: list[np.ndarray] = []
@@ -49,7 +53,7 @@ def play_offscreen(
                 writer.write(frame)
             if k in strip_at:
                 strip.append(frame)
-                times.append(k * session.dt)
+                times.append(session.data.time)
     if filmstrip is not None:
         which = "best design" if session.is_best else "design"
         span = "episode" if session.episode_done else f"first {steps * session.dt:.1f} s"

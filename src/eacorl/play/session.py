@@ -2,7 +2,7 @@
 
 The env is built from the run's own config.yaml with num_envs = population size (the smallest the config
 allows), all of them running the one design; the batched state of environment 0 (mjSTATE_FULLPHYSICS rows
-of BatchedSim.state) is copied into `data` with mj_setState after every policy step.
+of BatchedSim.state) is copied into `data` with mj_setState after every policy step but one that resets it.
 """
 
 from __future__ import annotations
@@ -73,7 +73,10 @@ class PlaySession:
                 self.episode_done = True
                 if "episode_success" in extras:
                     self.success = bool(extras["episode_success"][0] > 0)
-        self.sync()
+        # The env resets environment 0 in the step that ends its episode (rsl_rl's auto-reset), so its
+        # state is then the next start pose: keep drawing the pose before that step, the last one it drew.
+        if not bool(dones[0]):
+            self.sync()
 
     def sync(self) -> None:
         """Copy environment 0's state into `data` and recompute positions for drawing."""
