@@ -94,11 +94,16 @@ def test_plan_names_bad_methods_and_seeds(tmp_path: Path) -> None:
 
 
 def test_resources_declared_to_ray() -> None:
-    spec = _plan(Path("unused"), ["ea-corl"], 1, [*TINY, "env.num_threads=3", "device=cuda"])[0]
+    threads = ["env.num_threads=3", "ppo.torch_threads=1", "ppo.update_torch_threads=2"]
+    spec = _plan(Path("unused"), ["ea-corl"], 1, [*TINY, *threads, "device=cuda"])[0]
     job = jobs.run_job(spec)
-    assert (job.num_cpus, job.num_gpus) == (3.0, 1.0)
-    spec = _plan(Path("unused"), ["ea-corl"], 1, [*TINY, "env.num_threads=0"])[0]
-    assert jobs.resources(spec.cfg) == (1.0, 0.0)
+    assert (job.threads, job.num_gpus) == (3, 1.0)
+    assert jobs.ray_num_cpus(job.threads, largest_node_cpus=16.0) == 3.0
+    assert jobs.ray_num_cpus(job.threads, largest_node_cpus=2.0) == 2.0
+    all_cores_update = ["env.num_threads=1", "ppo.update_torch_threads=0"]
+    spec = _plan(Path("unused"), ["ea-corl"], 1, [*TINY, *all_cores_update])[0]
+    assert jobs.resources(spec.cfg) == (0, 0.0)  # the update on every core: the run takes a whole node
+    assert jobs.ray_num_cpus(0, largest_node_cpus=16.0) == 16.0
 
 
 def test_compare_on_a_local_ray(tmp_path: Path) -> None:

@@ -28,18 +28,27 @@ class Job:
     label: str
     fn: Callable[..., Any]
     args: tuple[Any, ...]
-    num_cpus: float
+    threads: int  # CPU threads it runs; 0: every core of its machine
     num_gpus: float
 
 
-def resources(cfg: RunCfg) -> tuple[float, float]:
-    """(num_cpus, num_gpus) a run of cfg declares to Ray: its MuJoCo threads, and one GPU for cuda."""
-    return float(cfg.env.num_threads or 1), 1.0 if cfg.device.startswith("cuda") else 0.0
+def resources(cfg: RunCfg) -> tuple[int, float]:
+    """(threads, num_gpus) of a run of cfg: the most CPU threads any of its phases runs (MuJoCo's rollout,
+    torch, PPO's update; 0 = every core), and one GPU for cuda."""
+    counts = (cfg.env.num_threads, cfg.ppo.torch_threads, cfg.ppo.update_torch_threads)
+    return (0 if 0 in counts else max(counts)), 1.0 if cfg.device.startswith("cuda") else 0.0
+
+
+def ray_num_cpus(threads: int, largest_node_cpus: float) -> float:
+    """The CPUs a job of `threads` declares to Ray: all of them, so that no two runs share a core (two
+    2-thread runs on 2 cores were measured 12x slower each); a whole node for 0 (every core), and never
+    more than the largest node has, which Ray could not schedule."""
+    return min(float(threads) or largest_node_cpus, largest_node_cpus)
 
 
 def run_job(spec: RunSpec) -> Job:
-    cpus, gpus = resources(spec.cfg)
-    return Job(f"{spec.method} seed {spec.seed}", execute_run, (spec,), cpus, gpus)
+    threads, gpus = resources(spec.cfg)
+    return Job(f"{spec.method} seed {spec.seed}", execute_run, (spec,), threads, gpus)
 
 
 def execute_run(spec: RunSpec) -> Status:
@@ -66,8 +75,8 @@ def missing_sweeps(folder: Path) -> list[tuple[str, str]]:
 
 
 def sweep_job(folder: Path, pairs: list[tuple[str, str]], resolution: int) -> Job:
-    cpus, gpus = resources(load_run_config(folder / "config.yaml"))
-    return Job(f"sweeps of {folder}", execute_sweep, (folder, pairs, resolution), cpus, gpus)
+    threads, gpus = resources(load_run_config(folder / "config.yaml"))
+    return Job(f"sweeps of {folder}", execute_sweep, (folder, pairs, resolution), threads, gpus)
 
 
 def execute_sweep(folder: Path, pairs: list[tuple[str, str]], resolution: int) -> None:
@@ -102,8 +111,11 @@ def _run_on_ray(jobs: list[Job], address: str) -> list[Any]:
         # 'local' starts a Ray instance on this machine, 'auto' joins the one running here, else an address.
         ray.init(address=address, include_dashboard=False)
     try:
+        largest_node_cpus = max(node["Resources"].get("CPU", 0.0) for node in ray.nodes() if node["Alive"])
         refs = {
-            ray.remote(job.fn).options(num_cpus=job.num_cpus, num_gpus=job.num_gpus).remote(*job.args): n
+            ray.remote(job.fn)
+            .options(num_cpus=ray_num_cpus(job.threads, largest_node_cpus), num_gpus=job.num_gpus)
+            .remote(*job.args): n
             for n, job in enumerate(jobs)
         }
         results: list[Any] = [None] * len(jobs)
