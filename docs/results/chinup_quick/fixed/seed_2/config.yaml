@@ -25,7 +25,7 @@ ppo:
   learning_rate: 0.001
   schedule: adaptive
   desired_kl: 0.01
-  num_learning_epochs: 3
+  num_learning_epochs: 2
   num_mini_batches: 4
   clip_param: 0.2
   gamma: 0.99
