@@ -21,7 +21,7 @@ env:
 ppo:
   actor_hidden_dims: [128, 64]
   critic_hidden_dims: [128, 64]
-  num_learning_epochs: 2   # large batches (6144 samples): two epochs keep the update at ~1/3 of the sim's cost
+  num_learning_epochs: 2   # large batches (6144 samples): a third cheaper than 3 epochs (benchmark: 0.67 vs 0.63)
   init_noise_std: 0.5
   update_torch_threads: 0  # the update on every core: ~35 % faster alone; set 1 if other jobs share the cores
 codesign:
