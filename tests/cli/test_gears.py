@@ -4,12 +4,18 @@ import subprocess
 import sys
 
 import pytest
+import stock_robots as sr
 
 from eacorl.cli.main import main
 
 
 def _row(out: str, joint: str) -> list[str]:
     return next(line for line in out.splitlines() if f" {joint} " in line).split()
+
+
+def _item(out: str, item: str) -> list[str]:
+    """The columns after the item's name on its line."""
+    return next(line for line in out.splitlines() if line.startswith(item)).split()[len(item.split()) :]
 
 
 def test_gears_prints_hardware_units_and_limits(capsys):
@@ -70,3 +76,24 @@ def test_config_prints_resolved_yaml_with_overrides(capsys):
     assert "seed: 3" in out and "generations: 7" in out and "num_envs: 4000" in out
     assert main(["config", "--task", "chinup", "cmaes.population_size=0"]) == 2
     assert "cmaes.population_size: must be at least 2" in capsys.readouterr().err
+
+
+def test_gears_shows_every_laws_values_with_units(tmp_path, capsys):
+    sr.write(tmp_path, {"pendulum.xml": sr.PENDULUM_XML, "pendulum.yaml": sr.PENDULUM_MAP})
+    assert main(["gears", "--robot", str(tmp_path / "pendulum.yaml"), "--design", "1,1.5,2,0.5"]) == 0
+    out = capsys.readouterr().out
+    # item, group, factor, original, co-designed, unit
+    assert _item(out, "arm length") == ["arm", "1.5", "0.5", "m", "0.75", "m", "length", "m"]
+    assert _item(out, "bob mass") == ["bob", "2", "2", "kg", "4", "kg", "mass", "kg"]
+    assert _item(out, "turn spring") == [
+        "spring",
+        "0.5",
+        "3",
+        "N·m/rad",
+        "1.5",
+        "N·m/rad",
+        "stiffness",
+        "N·m/rad",
+    ]
+    for law in ("gear_ratio", "link_length", "mass", "stiffness"):
+        assert f"  {law}: " in out  # each law's physical meaning

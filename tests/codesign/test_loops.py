@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from eacorl.codesign import RunStore, run_codesign
-from eacorl.config import load_config
 from eacorl.design.design_space import DesignGroup, DesignSpace
+from eacorl.tasks import load_config
 
 
 @pytest.fixture

@@ -1,8 +1,12 @@
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import pytest
 
-from eacorl.config import ConfigError, config_to_yaml, load_config, load_run_config, save_config
+from eacorl.config import ConfigError, config_to_yaml, save_config
+from eacorl.tasks import load_config, load_run_config
 
 
 def test_paper_preset_is_the_spec_table_exactly():
@@ -97,3 +101,23 @@ def test_config_file_layers_over_preset(tmp_path):
     path.write_text("- not a mapping\n")
     with pytest.raises(ConfigError, match="must be a mapping"):
         load_config("chinup", "quick", config_file=path)
+
+
+def test_config_is_below_the_tasks():
+    # eacorl.tasks types task_cfg by the task's config class; config itself takes that class as an argument.
+    check = """
+import sys
+from dataclasses import dataclass
+from eacorl.config import compose_config
+
+@dataclass
+class Cfg:
+    gain: float = 1.0
+
+cfg = compose_config("mine:TASK", Cfg, overrides=["task_cfg.gain=2"])
+assert cfg.task_cfg == Cfg(2.0), cfg.task_cfg
+above = [m for m in sys.modules if m.startswith("eacorl.tasks") or m in ("mujoco", "torch")]
+assert not above, above
+"""
+    done = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr

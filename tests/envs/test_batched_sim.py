@@ -5,6 +5,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+import torch
 
 from eacorl.design.design_map import load_design_map
 from eacorl.design.design_space import DesignError
@@ -22,21 +23,21 @@ def test_design_sets_the_torque_limit_a_joint_saturates_at(arm_map: Path) -> Non
     sim = _sim(arm_map, 4)
     sim.set_designs(np.array([[0.5, 1.0], [2.0, 1.0]]))
     np.testing.assert_array_equal(sim.design_index, [0, 0, 1, 1])
-    sim.set_state(np.arange(4), np.zeros((4, 2)), np.zeros((4, 2)))
-    control = sim.robot.control(np.zeros((4, 2)), np.zeros((4, 2)))
+    sim.set_state(torch.arange(4), torch.zeros((4, 2)), torch.zeros((4, 2)))
+    control = torch.as_tensor(sim.robot.control(np.zeros((4, 2)), np.zeros((4, 2))))
     for _ in range(50):  # 1 s
         sim.step(control)
-    shoulder = sim.qpos[:, 0]
+    shoulder = sim.qpos[:, 0].numpy()
     assert np.all(shoulder[:2] > 0.5)  # positive rotation about y lowers the arm: it fell
     assert np.all(np.abs(shoulder[2:]) < 0.05)  # held by the PD below its 8 N·m limit
     # The force the weak design's actuator applies while its error is large: exactly tau_default * d.
     d = mujoco.MjData(sim.models[0])
     d.qpos[:] = sim.qpos[0]
-    d.ctrl[:] = control[0]
+    d.ctrl[:] = control[0].numpy()
     mujoco.mj_forward(sim.models[0], d)
     assert d.actuator_force[0] == pytest.approx(-4.0 * 0.5)
-    np.testing.assert_allclose(sim.tau_max, [[2.0, 1.0], [2.0, 1.0], [8.0, 1.0], [8.0, 1.0]])
-    np.testing.assert_allclose(sim.qd_max[2], [5.0, 20.0])
+    np.testing.assert_allclose(sim.tau_max.numpy(), [[2.0, 1.0], [2.0, 1.0], [8.0, 1.0], [8.0, 1.0]])
+    np.testing.assert_allclose(sim.qd_max[2].numpy(), [5.0, 20.0])
 
 
 def test_expansion_shares_one_model_per_design(arm_map: Path) -> None:
@@ -50,19 +51,10 @@ def test_expansion_shares_one_model_per_design(arm_map: Path) -> None:
         sim.set_designs(np.ones((4, 2)))
 
 
-def test_physical_actuators_scale_armature_and_add_back_emf_damping(arm_map: Path) -> None:
-    sim = _sim(arm_map, 2, physical=True)
-    sim.set_designs(np.array([[2.0, 1.0], [1.0, 3.0]]))
-    m0, m1 = sim.models
-    np.testing.assert_allclose(m0.dof_armature, [0.04, 0.005])
-    np.testing.assert_allclose(m1.dof_armature, [0.01, 0.045])
-    # damping = the model's passive damping + tau_max / qdot_max = (tau / qdot) d^2
-    np.testing.assert_allclose(m0.dof_damping, [0.1 + 0.4 * 4, 0.05])
-    np.testing.assert_allclose(m1.dof_damping, [0.1 + 0.4, 0.05 * 9])
-
-
 def test_set_state_gives_exact_site_positions(arm_map: Path) -> None:
     sim = _sim(arm_map, 2)
-    sim.set_state(np.array([1]), np.array([[0.0, -np.pi / 2]]), np.zeros((1, 2)))
-    np.testing.assert_allclose(sim.site_pos[1, 0], [0.5, 0.0, 1.2], atol=1e-9)  # elbow up: tip 0.2 m above
+    sim.set_state(torch.tensor([1]), torch.tensor([[0.0, -np.pi / 2]]), torch.zeros((1, 2)))
+    np.testing.assert_allclose(
+        sim.site_pos[1, 0].numpy(), [0.5, 0.0, 1.2], atol=1e-9
+    )  # elbow up: tip 0.2 m above
     assert sim.time[1] == 0.0

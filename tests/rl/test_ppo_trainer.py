@@ -285,3 +285,24 @@ def test_a_plain_adam_checkpoint_is_restored_into_the_fused_adam() -> None:
     restored_step = written_by_plain_adam["optimizer_state_dict"]["state"][0]["step"]
     steps_per_update = alg.num_learning_epochs * alg.num_mini_batches
     assert optimizer.state_dict()["state"][0]["step"] == restored_step + steps_per_update
+
+
+class StepCountEnv(GearedReachEnv):
+    """Reward 1 per step: an episode's return is its length, so a cut-short episode shows in the curve."""
+
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        obs, _, dones, extras = super().step(actions)
+        return obs, torch.ones(self.num_envs), dones, extras
+
+
+def test_learning_curve_counts_only_episodes_that_ran_from_a_reset() -> None:
+    """Training starts with random episode lengths (every env's first episode is cut short): the curve
+    counts only the episodes that started from a reset, so every counted return is the full 10 steps."""
+    env = StepCountEnv(max_episode_length=10)
+    cfg = toy_ppo_cfg()
+    cfg.num_steps_per_env = 4
+    trainer = PpoTrainer(env, cfg, log_dir=None, seed=1)
+    for policy in (None, trainer.train(None, DESIGNS, 3, 3e-3, seed=0).policy):  # fresh, and continued
+        curve = trainer.train(policy, DESIGNS, iterations=8, learning_rate=3e-3, seed=1).iteration_rewards
+        assert np.isnan(curve[:2]).all()  # 8 steps: no episode from a reset has ended yet
+        np.testing.assert_array_equal(curve[2:], 10.0)

@@ -10,16 +10,17 @@ from typing import Any
 
 import numpy as np
 
-from eacorl.config.loader import config_to_yaml, load_config, load_run_config, presets, save_config
+from eacorl.config.loader import config_to_yaml, save_config
 from eacorl.config.schema import ConfigError, RunCfg
 from eacorl.design.design_map import DesignMap, design_map_for, load_design_map
 from eacorl.design.hardware import hardware_values
+from eacorl.tasks import load_config, load_run_config, make_env, resolve_task
 
 PRINT_EVERY = 10  # PPO iterations between console lines
 
 
 def resolve_config(args: argparse.Namespace) -> RunCfg:
-    preset = args.preset or default_preset(args.task)
+    preset = args.preset or resolve_task(args.task).default_preset
     overrides = list(args.overrides)
     for flag, key in (
         ("seed", "seed"),
@@ -33,15 +34,6 @@ def resolve_config(args: argparse.Namespace) -> RunCfg:
     return load_config(args.task, preset, args.config_file, overrides)
 
 
-def default_preset(task: str) -> str | None:
-    """A task's everyday preset: `quick` (chin-up) or `default` (validation tasks)."""
-    try:
-        available = presets(task)
-    except FileNotFoundError:
-        return None
-    return next((p for p in ("quick", "default") if p in available), None)
-
-
 def print_config(args: argparse.Namespace) -> int:
     print(config_to_yaml(resolve_config(args)), end="")
     return 0
@@ -49,10 +41,12 @@ def print_config(args: argparse.Namespace) -> int:
 
 def codesign(args: argparse.Namespace) -> int:
     cfg = resolve_config(args)
+    # The task's name, not its reference: an import path is no folder name.
+    name = resolve_task(cfg.task).name
     out = (
         Path(args.out)
         if args.out
-        else Path("runs") / (f"{cfg.task}_{cfg.codesign.method}_s{cfg.seed}_{time.strftime('%Y%m%d-%H%M%S')}")
+        else Path("runs") / f"{name}_{cfg.codesign.method}_s{cfg.seed}_{time.strftime('%Y%m%d-%H%M%S')}"
     )
     if (out / "config.yaml").exists():
         raise ConfigError(
@@ -73,17 +67,18 @@ def resume(args: argparse.Namespace) -> int:
 
 
 def _environment(cfg: RunCfg) -> tuple[DesignMap, Any]:
-    from eacorl.tasks import env_factory
-
     design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
-    return design_map, env_factory(cfg.task)(cfg, design_map)
+    return design_map, make_env(cfg, design_map)
 
 
 def _run(cfg: RunCfg, out: Path, design_map: DesignMap, env: Any) -> int:
     from eacorl.codesign.loop import Progress, run_codesign
     from eacorl.codesign.run_store import RunStore
+    from eacorl.envs.backends import resolve_backend
     from eacorl.rl.ppo_trainer import PpoTrainer
 
+    backend = resolve_backend(cfg)
+    print(f"eacorl: physics {backend.name} ({backend.description}), device {cfg.device}", flush=True)
     space = design_map.space
     store = RunStore(out)
     trainer = PpoTrainer(
@@ -128,7 +123,6 @@ def sweep(args: argparse.Namespace) -> int:
     from eacorl.codesign.run_store import RunStore
     from eacorl.codesign.sweep import parse_pairs, sweep_grid
     from eacorl.rl.ppo_trainer import PpoTrainer
-    from eacorl.tasks import env_factory
 
     run = Path(args.run)
     cfg = load_run_config(run / "config.yaml")
@@ -139,7 +133,7 @@ def sweep(args: argparse.Namespace) -> int:
     design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
     space = design_map.space
     pairs = parse_pairs(space, args.grid)
-    env = env_factory(cfg.task)(cfg, design_map)
+    env = make_env(cfg, design_map)
     trainer = PpoTrainer(env, cfg.ppo, log_dir=None, device=cfg.device, seed=cfg.seed)
     policy = trainer.load(checkpoint / "best.pt")
     best = json.loads(store.best_path.read_text())
@@ -160,52 +154,63 @@ def sweep(args: argparse.Namespace) -> int:
 
 
 def _oracle(args: argparse.Namespace) -> int:
-    import importlib
-
     if args.task is None:
         raise ConfigError("sweep --oracle: name the task with --task (e.g. --task gearlift)")
-    try:
-        oracle = importlib.import_module(f"eacorl.tasks.{args.task}.oracle")
-    except ModuleNotFoundError:
-        raise ConfigError(
-            f"sweep --oracle: task '{args.task}' has no independent oracle (gearlift has)"
-        ) from None
-    cfg = load_config(args.task, args.preset or default_preset(args.task))
+    task = resolve_task(args.task)
+    cfg = load_config(args.task, args.preset or task.default_preset)
     kwargs = {"resolution": args.resolution} if args.resolution else {}
-    result = oracle.oracle_optimum(cfg, **kwargs)
+    result = task.optimum(cfg, **kwargs)
     print("optimum: " + ",".join(f"{k}={v:.3f}" for k, v in result.design.items()))
     return 0
 
 
 def gears(args: argparse.Namespace) -> int:
+    """A design in hardware units: gear ratios with their joints' limits, then every other law's values."""
+    from eacorl.envs.robot import Robot  # the limits of a model's own actuators come from the model
+
     design_map = load_design_map(args.robot)
     space = design_map.space
     design = space.parse(args.design)
-    scaled = space.scaled_limits(
-        design[None], design_map.torque, design_map.velocity, np.zeros(len(space.joints))
-    )
+    robot = Robot(design_map)
+    scaled = space.scaled_limits(design[None], robot.torque, robot.velocity, np.zeros(len(space.joints)))
     index = {joint: j for j, joint in enumerate(space.joints)}
     print("design: " + ", ".join(f"{k}={v:g}" for k, v in space.as_dict(design).items()))
-    width = max(len(a.name) for g in space.groups for a in g.actuators)
-    lead_header = f"{'actuator':<{width}} {'group':<9} {'factor':>6}  {'original':>10}  {'co-designed':>11}"
-    header = f"{lead_header}  {'joint':<13} {'torque N·m':>18}  {'velocity rad/s':>18}"
-    print(header)
-    print("-" * len(header))
-    for value in hardware_values(space, design):
-        act = next(
-            a for g in space.groups if g.name == value.group for a in g.actuators if a.name == value.actuator
+    values = hardware_values(space, design)
+    drives = {(a.name, g.name): a for g in space.groups for a in g.actuators}
+    geared = [v for v in values if (v.actuator, v.group) in drives]
+    width = max((len(v.actuator) for v in values), default=8)
+    if geared:
+        header = (
+            f"{'actuator':<{width}} {'group':<9} {'factor':>6}  {'original':>10}  {'co-designed':>11}  "
+            f"{'joint':<13} {'torque N·m':>18}  {'velocity rad/s':>18}"
         )
+        print(header)
+        print("-" * len(header))
+    for value in geared:
         lead = (
             f"{value.actuator:<{width}} {value.group:<9} {value.factor:>6.4g}  "
             f"{value.format(value.original):>10}  {value.format(value.designed):>11}"
         )
-        for joint in act.joints:
+        for joint in drives[value.actuator, value.group].joints:
             j = index[joint]
             print(
-                f"{lead}  {joint:<13} {design_map.torque[j]:>8.5g} -> {scaled.torque[0, j]:<8.5g}  "
-                f"{design_map.velocity[j]:>8.5g} -> {scaled.velocity[0, j]:<8.5g}".rstrip()
+                f"{lead}  {joint:<13} {robot.torque[j]:>8.5g} -> {scaled.torque[0, j]:<8.5g}  "
+                f"{robot.velocity[j]:>8.5g} -> {scaled.velocity[0, j]:<8.5g}".rstrip()
             )
             lead = " " * len(lead)
+    others = [v for v in values if (v.actuator, v.group) not in drives]
+    if others:
+        header = f"{'item':<{width}} {'group':<9} {'factor':>6}  {'original':>16}  {'co-designed':>16}  unit"
+        print(header)
+        print("-" * len(header))
+        for value in others:
+            print(
+                f"{value.actuator:<{width}} {value.group:<9} {value.factor:>6.4g}  "
+                f"{value.format(value.original):>16}  {value.format(value.designed):>16}  {value.unit}"
+            )
+    print("laws:")
+    for law in dict.fromkeys(g.design_law for g in space.groups):
+        print(f"  {law.name}: {law.meaning}")
     return 0
 
 

@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from eacorl.cli.commands import default_preset
-
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -16,12 +14,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "Ray tasks; on the same DIR again it skips finished runs and resumes the others (as eacorl resume). "
         "Then fitness sweeps and a filmstrip of each method's best run, and DIR/report.md.",
     )
-    p.add_argument("--task", default="chinup", help="task (chinup, gearlift)")
+    p.add_argument("--task", default="chinup", help="task: a registered name or module:attribute")
     p.add_argument(
         "--methods", default="ea-corl,pt-ft,fixed", help="comma-separated methods (default: all three)"
     )
     p.add_argument("--seeds", type=int, default=3, help="seeds per method, 0..N-1 (default: 3)")
-    p.add_argument("--preset", default=None, help="preset of the task's config (default: quick / default)")
+    p.add_argument(
+        "--preset", default=None, help="the task's preset, a name or a .yaml file (default: its own)"
+    )
     p.add_argument("--config", dest="config_file", default=None, help="YAML file of config fields")
     p.add_argument("--out", required=True, help="comparison folder")
     p.add_argument(
@@ -47,11 +47,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def compare(args: argparse.Namespace) -> int:
     from eacorl.compare.pipeline import run_compare
     from eacorl.compare.plan import plan_runs
+    from eacorl.tasks import resolve_task
 
     # Absolute, because Ray workers do not run in this directory.
     out = Path(args.out).resolve()
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
-    preset = args.preset or default_preset(args.task)
+    preset = args.preset or resolve_task(args.task).default_preset
     specs = plan_runs(args.task, methods, args.seeds, preset, out, list(args.overrides), args.config_file)
     run_compare(specs, out, args.ray, args.sweep_resolution, filmstrips=not args.no_filmstrip)
     return 0

@@ -1,18 +1,23 @@
 """`eacorl inspect MODEL --design-map MAP`: check that a robot is co-designable and show what a design does.
 
-Loads MODEL (MJCF, or URDF MuJoCo loads) with the design map's PD actuators exactly as the environments do,
-then prints the design groups, the model's joints and each design joint's default and scaled limits. Any
-problem (a missing file, a model MuJoCo rejects, an unknown joint, a joint in two groups) is a DesignError,
-which `eacorl` reports in one line with exit code 2.
+Loads MODEL (MJCF, or URDF MuJoCo loads) with the design map's actuators exactly as the environments do,
+then prints every change eacorl makes to the model (actuators added, replaced, used or kept; sensors added,
+retargeted or kept), the design groups and their laws, the model's joints, each design joint's default and
+scaled limits, and the design's hardware values with the model MuJoCo builds for it. Any problem (a missing
+file, a model MuJoCo rejects, an unknown joint or body, a joint in two groups, a design that does not
+compile) is a DesignError, which `eacorl` reports in one line with exit code 2.
 """
 
 from __future__ import annotations
 
 import argparse
+from collections import Counter
 
 import mujoco
+import numpy as np
 
 from eacorl.design.design_map import load_design_map
+from eacorl.design.hardware import hardware_values
 from eacorl.envs.robot import Robot
 
 _JOINT_TYPES = {
@@ -54,19 +59,35 @@ def inspect(args: argparse.Namespace) -> int:
     design = space.parse(args.design) if args.design else space.original()
     scaled = space.scaled_limits(design[None], robot.torque, robot.velocity, robot.armature)
     m = robot.model
-    print(f"model: {robot.path} (nq={m.nq}, nv={m.nv}, {m.njnt} joints, {m.nu} PD actuators added)")
+    counts = Counter(change.action for change in robot.changes)
+    summary = ", ".join(f"{n} {action}" for action, n in counts.items() if action.startswith("actuator"))
+    print(f"model: {robot.path} (nq={m.nq}, nv={m.nv}, {m.njnt} joints, nu={m.nu}: {summary})")
+    print(f"model_actuators: {design_map.model_actuators}; changes to the model:")
+    for change in robot.changes:
+        print(f"  {change}")
     print(f"design groups ({space.dim}):")
     for group in space.groups:
         print(
             f"  {group.name}: bounds [{group.lower:g}, {group.upper:g}], law {group.law}, "
-            f"joints {', '.join(group.joints)}"
+            f"{group.design_law.targets.value} {', '.join(group.targets)}"
         )
-    owner = {joint: group.name for group in space.groups for joint in group.joints}
+    for law in dict.fromkeys(g.design_law for g in space.groups):
+        print(f"  law {law.name}: {law.meaning}")
+    # The group that scales each design joint's drive, and every group acting on any joint.
+    owner = dict(
+        zip(space.joints, [space.names[g] if g >= 0 else "(fixed)" for g in space.joint_group], strict=True)
+    )
+    acting: dict[str, list[str]] = {}
+    for group in space.groups:
+        for joint in group.joints:
+            acting.setdefault(joint, []).append(group.name)
+    for joint in space.fixed_joints:
+        acting.setdefault(joint, []).append("(fixed)")
     print("model joints:")
     for i, name in enumerate(robot.joint_names()):
         kind = _JOINT_TYPES.get(mujoco.mjtJoint(m.jnt_type[i]), "?")
         span = f"[{m.jnt_range[i, 0]:.4g}, {m.jnt_range[i, 1]:.4g}]" if m.jnt_limited[i] else "unlimited"
-        print(f"  {name:<16} {kind:<6} {span:<22} {owner.get(name, '-')}")
+        print(f"  {name:<16} {kind:<6} {span:<22} {', '.join(acting.get(name, ['-']))}")
     print("design: " + ", ".join(f"{k}={v:g}" for k, v in space.as_dict(design).items()))
     header = (
         f"{'joint':<16} {'group':<10} {'kp':>8} {'kd':>7}  {'torque N·m':>20}  {'velocity rad/s':>20}  "
@@ -82,4 +103,43 @@ def inspect(args: argparse.Namespace) -> int:
             f"{robot.armature[j]:>9.4g} -> {scaled.armature[0, j]:<8.4g}  "
             f"{scaled.back_emf_damping[0, j]:>16.4g}"
         )
+    values = hardware_values(space, design)
+    print("hardware:" if values else "hardware: none named in the design map")
+    for value in values:
+        print(
+            f"  {value.actuator} ({value.group}, {value.law}): {value.format(value.original)} -> "
+            f"{value.format(value.designed)}  [{value.unit}]"
+        )
+    _print_design_model(robot, design)
     return 0
+
+
+def _print_design_model(robot: Robot, design: np.ndarray) -> None:
+    """What MuJoCo builds for the design, against factor 1, where a model law changes it."""
+    if not robot.space.model_groups:
+        return
+    model = robot.design_model(design)
+    if robot.needs_set_const:
+        mujoco.mj_setConst(model, mujoco.MjData(model))
+    base = robot.model
+    how = "compiled for the design" if robot.compiles_per_design else "fields written"
+    total = f"{base.body_subtreemass[0]:.5g} -> {model.body_subtreemass[0]:.5g} kg"
+    print(f"the design's model ({how}): total mass {total}")
+    for _, group in robot.space.model_groups:
+        for name in group.bodies:
+            b = base.body(name).id
+            print(
+                f"  body {name}: mass {base.body_mass[b]:.5g} -> {model.body_mass[b]:.5g} kg, "
+                f"frame of its first child {_child_pos(base, b)} -> {_child_pos(model, b)} m"
+            )
+        for name in group.joints:
+            jid = base.joint(name).id
+            print(
+                f"  joint {name}: stiffness {base.jnt_stiffness[jid]:.5g} -> {model.jnt_stiffness[jid]:.5g}"
+            )
+
+
+def _child_pos(model: mujoco.MjModel, body: int) -> str:
+    children = np.flatnonzero(model.body_parentid == body)
+    children = children[children != body]
+    return np.array2string(model.body_pos[children[0]], precision=4) if len(children) else "-"

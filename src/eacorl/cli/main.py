@@ -16,13 +16,19 @@ from eacorl.cli import commands, compare_cmd, inspect, play_cmd, report_cmd  # n
 from eacorl.config.schema import ConfigError  # noqa: E402
 from eacorl.design.design_space import DesignError  # noqa: E402
 
+TASK_HELP = (
+    "task to co-design for: a registered name (chinup, gearlift, or one an installed package adds to the "
+    "entry point group eacorl.tasks) or an import path module:attribute of a TaskDef "
+    "(docs/writing_a_task.md)"
+)
+
 
 def add_run_arguments(parser: argparse.ArgumentParser, default_preset: str | None) -> None:
-    parser.add_argument("--task", default="chinup", help="task to co-design for (chinup, gearlift)")
+    parser.add_argument("--task", default="chinup", help=TASK_HELP)
     parser.add_argument(
         "--preset",
         default=default_preset,
-        help="named preset of the task's config (chinup: quick, paper; gearlift: default)",
+        help="preset of the task's config: a name (chinup: quick, paper; gearlift: default) or a .yaml file",
     )
     parser.add_argument("--config", dest="config_file", default=None, help="YAML file of config fields")
     parser.add_argument("--seed", type=int, default=None, help="random seed (config: seed)")
@@ -88,7 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="compute the task's optimum by its independent method (gearlift) and print it",
     )
-    p.add_argument("--task", default=None, help="task of --oracle (e.g. gearlift)")
+    p.add_argument("--task", default=None, help="task of --oracle (e.g. gearlift; names as for codesign)")
     p.add_argument("--preset", default=None, help="preset of --oracle's task config")
     p.set_defaults(func=commands.sweep)
 
@@ -102,8 +108,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser(
         "gears",
-        help="print a design in hardware units (gear ratios, screw pitches, limits)",
-        description="Turn gear-ratio factors into hardware values and joint limits.",
+        help="print a design in hardware units (gear ratios, pitches, lengths, masses, springs, limits)",
+        description="Turn design factors into hardware values with their units, and joint limits.",
     )
     p.add_argument(
         "--design",

@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING
 from eacorl.config.schema import ConfigError
 
 if TYPE_CHECKING:  # the session imports MuJoCo and torch: only when the command runs
+    import numpy as np
+
     from eacorl.play.session import PlaySession
 
 
@@ -18,7 +20,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="watch a run's best policy: MP4 and filmstrip offscreen, or the MuJoCo viewer",
         description="Run RUN's best policy (latest checkpoint's best.pt) on its best design, or --design. "
         "With --video, or on a machine with no display, render offscreen (MUJOCO_GL=osmesa by default) "
-        "to an MP4 and a filmstrip PNG; otherwise open MuJoCo's interactive viewer.",
+        "to an MP4 and a filmstrip PNG; otherwise open MuJoCo's interactive viewer. With --demand, write "
+        "the actuator demand of the original and the best design (or --design) instead: figures, a table.",
     )
     p.add_argument("run", help="run folder")
     p.add_argument(
@@ -42,6 +45,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--size", default="640x480", help="frame size WIDTHxHEIGHT (default: 640x480)")
     p.add_argument("--camera", default=None, help="a camera of the model (default: a side view of the robot)")
     p.add_argument("--seed", type=int, default=None, help="seed of the start state (default: the run's seed)")
+    p.add_argument(
+        "--demand",
+        action="store_true",
+        help="instead of playing: the actuator demand on the original and the best design (or --design): "
+        "torque-speed points against each design's limits, a table per joint, the limits over an episode",
+    )
+    p.add_argument(
+        "--out", default=None, help="folder of the --demand figures and tables (default: RUN/play)"
+    )
     p.set_defaults(func=play)
 
 
@@ -50,6 +62,8 @@ def play(args: argparse.Namespace) -> int:
     from eacorl.play.paths import play_dir
 
     run = Path(args.run)
+    if args.demand:
+        return _demand(run, args)
     size = _size(args.size)
     if args.steps is not None and args.steps < 1:
         raise ConfigError(f"--steps: need at least 1 policy step, got {args.steps}")
@@ -100,15 +114,35 @@ def play(args: argparse.Namespace) -> int:
 def _session(run: Path, args: argparse.Namespace) -> PlaySession:
     from eacorl.play.session import PlaySession
 
+    return PlaySession(run, _design(run, args), seed=args.seed)
+
+
+def _design(run: Path, args: argparse.Namespace) -> np.ndarray | None:
+    """--design parsed against the run's own design space (None: the run's best design)."""
     if args.design is None:
-        return PlaySession(run, seed=args.seed)
-    # The design is parsed against the run's own design space, which the session loads.
-    from eacorl.config.loader import load_run_config
+        return None
     from eacorl.design.design_map import design_map_for
+    from eacorl.tasks import load_run_config
 
     cfg = load_run_config(run / "config.yaml")
     space = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model).space
-    return PlaySession(run, space.parse(args.design), seed=args.seed)
+    return space.parse(args.design)
+
+
+def _demand(run: Path, args: argparse.Namespace) -> int:
+    from eacorl.play.paths import play_dir
+    from eacorl.report.demand import DEFINITION, write_demand
+
+    stem = f"{'best' if args.design is None else 'design'}_demand"
+    files = write_demand(
+        run, Path(args.out) if args.out else play_dir(run), stem, _design(run, args), args.seed
+    )
+    print(f"actuator demand of {run}'s best policy on {files.designs}; {files.episodes}:")
+    print(files.table)
+    print(DEFINITION)
+    for path in (files.csv, files.markdown, files.torque_speed, files.timeline):
+        print(f"wrote {path}")
+    return 0
 
 
 def _size(text: str) -> tuple[int, int]:

@@ -12,7 +12,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="write PNG figures and report.md for a comparison folder or one run folder",
         description="Read every run folder in DIR (DIR itself if it is a run) and write DIR/report.md with "
         "its figures in DIR/figures: fitness over design evaluations, learning curves, radar chart, "
-        "heat-maps, best gear ratios in hardware units, final figures and the EA-CoRL vs PT-FT test. "
+        "heat-maps, best gear ratios in hardware units, each best policy's actuator demand (a few episodes "
+        "on the original and its best design), final figures and the EA-CoRL vs PT-FT test. "
         "What is missing is listed in the report.",
     )
     p.add_argument("dir", help="comparison folder (DIR/<method>/seed_<k>) or run folder")

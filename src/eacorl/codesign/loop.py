@@ -10,6 +10,9 @@
     J_pop(d) = -evaluate(pi_i, D_i).reward(d);  J* = min over all;  d* = the design that scored J*
     CMA-ES.tell(D_i, J_pop)
 
+CMA-ES is the default outer-loop optimizer; `codesign.optimizer` selects another one behind the same ask/tell
+seam (eacorl.evolution).
+
 Budget: EA-CoRL spends base_iterations in generation 1 and adaptation_iterations in each later one. PT-FT
 fine-tunes in every generation, so its universal pre-training gets base_iterations - adaptation_iterations:
 the methods then train for the same number of PPO iterations (hence environment steps), evaluate the same
@@ -31,7 +34,7 @@ from eacorl.codesign.trainer import Evaluation, Policy, PolicyTrainer, TrainResu
 from eacorl.config.schema import RunCfg
 from eacorl.design.design_space import DesignSpace
 from eacorl.design.hardware import hardware_dict
-from eacorl.evolution.cmaes_driver import CmaesDriver
+from eacorl.evolution.optimizer import DesignSearch
 
 
 @dataclass
@@ -66,11 +69,31 @@ def run_codesign(
     store: RunStore,
     on_progress: Callable[[Progress], None] | None = None,
 ) -> CodesignResult:
+    """Run (or continue, from the run folder's newest intact checkpoint) a co-design in `store`.
+
+    The folder is held for this process until the run ends: another process's run_codesign on it raises
+    RunLockedError (eacorl.utils.folder_lock) before it changes anything.
+    """
+    with store.writing():
+        return _run_codesign(cfg, space, trainer, store, on_progress)
+
+
+def _run_codesign(
+    cfg: RunCfg,
+    space: DesignSpace,
+    trainer: PolicyTrainer,
+    store: RunStore,
+    on_progress: Callable[[Progress], None] | None,
+) -> CodesignResult:
     method = cfg.codesign.method
     generations = cfg.cmaes.generations
-    checkpoint = store.latest_checkpoint()
-    if checkpoint is not None:
-        state, policies, driver = store.restore(checkpoint, trainer)
+
+    def new_search() -> DesignSearch:
+        return DesignSearch(space, cfg.cmaes, cfg.seed, cfg.codesign.optimizer)
+
+    restored = store.restore_latest(trainer, new_search if method != "fixed" else None)
+    if restored is not None:
+        state, policies, search = restored
     else:
         state = {
             "generation": 0,
@@ -82,21 +105,21 @@ def run_codesign(
             "curve": [],
         }
         policies = {}
-        driver = CmaesDriver(space, cfg.cmaes, cfg.seed) if method != "fixed" else None
+        search = new_search() if method != "fixed" else None
     store.write_views(state, _best_json(state, space, cfg))
     started = time.monotonic()
     iterations_at_start = len(state["curve"])
 
     if method == "pt-ft" and "base" not in policies:
         policies["base"] = _pretrain_universal(cfg, space, trainer, state)
-        store.commit(0, state, policies, trainer, driver)
+        store.commit(0, state, policies, trainer, search)
         store.write_views(state, None)
 
     while state["generation"] < generations:
         i = state["generation"] + 1
         seed = cfg.seed * 100_003 + i
         designs = (
-            driver.ask() if driver is not None else np.tile(space.original(), (cfg.cmaes.population_size, 1))
+            search.ask() if search is not None else np.tile(space.original(), (cfg.cmaes.population_size, 1))
         )
         if i == 1 and method != "pt-ft":
             result = trainer.train(None, designs, cfg.codesign.base_iterations, cfg.ppo.learning_rate, seed)
@@ -127,10 +150,10 @@ def run_codesign(
         if (method == "ea-corl" and improved) or method == "fixed":
             policies["start"] = result.policy  # pi*: where the next generation is fine-tuned from
         policies["latest"] = result.policy
-        if driver is not None:
-            driver.tell(designs, fitness)
+        if search is not None:
+            search.tell(designs, fitness)
         state["generation"] = i
-        store.commit(i, state, policies, trainer, driver)
+        store.commit(i, state, policies, trainer, search)
         best = _best_json(state, space, cfg)
         store.write_views(state, best)
         if improved:

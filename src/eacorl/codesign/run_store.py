@@ -5,23 +5,42 @@ renamed into place: a run killed at any moment (even `kill -9` mid-write) has ei
 or none of it. Everything else in the folder (generations.csv, learning_curve.csv, best.json,
 policy.onnx) is a view rewritten, atomically, from the latest commit, so a resumed run neither loses nor
 duplicates a row.
+
+A checkpoint holds data in a versioned format (eacorl.utils.checkpoint): loop.json, the policies as the
+trainer saves them, the optimizer's state (optimizer.json and its library's files) and a manifest of them
+all. A checkpoint that cannot be read is named in the error, and a resumed run continues from the newest
+intact one it keeps (it says so). One process at a time writes a folder (`writing`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
-import json
+import logging
 import os
 import shutil
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 from eacorl.codesign.trainer import Policy, PolicyTrainer
-from eacorl.evolution.cmaes_driver import CmaesDriver
+from eacorl.evolution.legacy import load_format0
+from eacorl.evolution.optimizer import STATE_FILE, DesignSearch
 from eacorl.utils.atomic import atomic_write_json, atomic_write_text
+from eacorl.utils.checkpoint import (
+    FORMAT,
+    CheckpointError,
+    RunFolderError,
+    read_json,
+    verify_checkpoint,
+    write_manifest,
+)
+from eacorl.utils.folder_lock import FolderLock
 
 KEEP_CHECKPOINTS = 2
+log = logging.getLogger(__name__)
+Restored = tuple[dict[str, Any], dict[str, Policy], DesignSearch | None]
 
 
 class RunStore:
@@ -34,22 +53,40 @@ class RunStore:
         self.best_path = self.root / "best.json"
         self.onnx_path = self.root / "policy.onnx"
         self.tensorboard = self.root / "tensorboard"
+        self._lock = FolderLock(self.root)
+
+    @contextlib.contextmanager
+    def writing(self) -> Iterator[RunStore]:
+        """Hold the folder for this process while it writes (RunLockedError if another one does)."""
+        self._lock.acquire()
+        try:
+            yield self
+        finally:
+            self._lock.release()
 
     def sweep_path(self, groups: tuple[str, str]) -> Path:
         return self.root / "sweeps" / f"{groups[0]}__{groups[1]}.npz"
 
-    def latest_checkpoint(self) -> Path | None:
+    def committed(self) -> list[Path]:
+        """The committed generations' checkpoints, oldest first."""
         if not self.checkpoints.is_dir():
-            return None
-        done = sorted(p for p in self.checkpoints.iterdir() if p.is_dir() and p.name.startswith("gen_"))
+            return []
+        return sorted(p for p in self.checkpoints.iterdir() if p.is_dir() and p.name.startswith("gen_"))
+
+    def latest_checkpoint(self) -> Path | None:
+        done = self.committed()
         return done[-1] if done else None
 
     def completed_generations(self) -> int:
-        """Generations of the latest commit (0: none yet, or PT-FT's pre-training only)."""
-        checkpoint = self.latest_checkpoint()
-        if checkpoint is None:
-            return 0
-        return int(json.loads((checkpoint / "loop.json").read_text())["generation"])
+        """Generations of the checkpoint a resumed run continues from (0: none yet, or PT-FT's pre-training
+        only): the newest intact one."""
+        for checkpoint in reversed(self.committed()):
+            try:
+                verify_checkpoint(checkpoint, STATE_FILE)
+                return int(read_json(checkpoint / "loop.json")["generation"])
+            except CheckpointError:
+                continue
+        return 0
 
     def commit(
         self,
@@ -57,7 +94,7 @@ class RunStore:
         loop_state: dict[str, Any],
         policies: dict[str, Policy],
         trainer: PolicyTrainer,
-        driver: CmaesDriver | None,
+        search: DesignSearch | None,
     ) -> Path:
         """Write one completed generation (0: pre-training only) as a single atomic directory."""
         final = self.checkpoints / f"gen_{generation:04d}"
@@ -66,9 +103,10 @@ class RunStore:
         tmp.mkdir(parents=True)
         for name, policy in policies.items():
             trainer.save(policy, tmp / f"{name}.pt")
-        if driver is not None:
-            driver.save(tmp / "cmaes.pkl")
+        if search is not None:
+            search.save(tmp)
         atomic_write_json(tmp / "loop.json", loop_state)
+        write_manifest(tmp)
         if final.exists():
             shutil.rmtree(final)
         os.replace(tmp, final)
@@ -77,13 +115,46 @@ class RunStore:
         return final
 
     def restore(
-        self, checkpoint: Path, trainer: PolicyTrainer
-    ) -> tuple[dict[str, Any], dict[str, Policy], CmaesDriver | None]:
-        loop_state = json.loads((checkpoint / "loop.json").read_text())
-        policies = {p.stem: trainer.load(p) for p in sorted(checkpoint.glob("*.pt"))}
-        cmaes = checkpoint / "cmaes.pkl"
-        driver = CmaesDriver.load(cmaes) if cmaes.exists() else None
-        return loop_state, policies, driver
+        self, checkpoint: Path, trainer: PolicyTrainer, new_search: Callable[[], DesignSearch] | None
+    ) -> Restored:
+        """Loop state, policies and (built by `new_search`, None for the fixed design) the optimizer."""
+        version = verify_checkpoint(checkpoint, STATE_FILE)
+        loop_state = read_json(checkpoint / "loop.json")
+        policies = {p.stem: _load_policy(trainer, p) for p in sorted(checkpoint.glob("*.pt"))}
+        search = None
+        if new_search is not None:
+            search = new_search()
+            if version == 0:
+                load_format0(checkpoint, search)
+            else:
+                search.load(checkpoint)
+        if version == 0:
+            log.warning(
+                "eacorl: checkpoint %s has format 0 (before checkpoint versions): read as such; this eacorl "
+                "writes format %d",
+                checkpoint,
+                FORMAT,
+            )
+        return loop_state, policies, search
+
+    def restore_latest(
+        self, trainer: PolicyTrainer, new_search: Callable[[], DesignSearch] | None
+    ) -> Restored | None:
+        """`restore` of the newest checkpoint that can be read (None: no checkpoint yet)."""
+        damaged: list[CheckpointError] = []
+        for checkpoint in reversed(self.committed()):
+            try:
+                restored = self.restore(checkpoint, trainer, new_search)
+            except CheckpointError as err:
+                damaged.append(err)
+                continue
+            for err in damaged:
+                log.warning("eacorl: %s; continuing from %s, the newest intact checkpoint", err, checkpoint)
+            return restored
+        if damaged:
+            reasons = "; ".join(map(str, damaged))
+            raise RunFolderError(f"run folder '{self.root}' has no checkpoint that can be read: {reasons}")
+        return None
 
     def write_views(self, loop_state: dict[str, Any], best: dict[str, Any] | None) -> None:
         records = loop_state["records"]
@@ -96,12 +167,20 @@ class RunStore:
             atomic_write_json(self.best_path, best)
 
     def _prune(self, keep: Path) -> None:
-        done = sorted(p for p in self.checkpoints.iterdir() if p.is_dir() and p.name.startswith("gen_"))
-        for old in done[:-KEEP_CHECKPOINTS]:
+        for old in self.committed()[:-KEEP_CHECKPOINTS]:
             if old != keep:
                 shutil.rmtree(old, ignore_errors=True)
         for stale in self.checkpoints.glob(".gen_*.tmp*"):
             shutil.rmtree(stale, ignore_errors=True)
+
+
+def _load_policy(trainer: PolicyTrainer, path: Path) -> Policy:
+    try:
+        return trainer.load(path)
+    except CheckpointError:
+        raise
+    except Exception as err:  # whatever the trainer's deserialiser raises for a damaged file
+        raise CheckpointError(path, f"{type(err).__name__}: {err}") from err
 
 
 def _csv(rows: list[dict[str, Any]]) -> str:

@@ -18,9 +18,10 @@ from typing import Any
 from eacorl.cli import commands
 from eacorl.codesign.run_store import RunStore
 from eacorl.compare.plan import RunSpec, Status, run_status
-from eacorl.config.loader import load_run_config, save_config
+from eacorl.config.loader import save_config
 from eacorl.config.schema import ConfigError, RunCfg
 from eacorl.design.design_map import design_map_for
+from eacorl.tasks import load_run_config
 
 
 @dataclass(frozen=True)

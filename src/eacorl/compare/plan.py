@@ -12,8 +12,9 @@ from pathlib import Path
 from typing import Literal
 
 from eacorl.codesign.run_store import RunStore
-from eacorl.config.loader import config_to_yaml, load_config, load_run_config
+from eacorl.config.loader import config_to_yaml
 from eacorl.config.schema import ConfigError, RunCfg
+from eacorl.tasks import load_config, load_run_config
 
 METHODS = ("ea-corl", "pt-ft", "fixed")
 

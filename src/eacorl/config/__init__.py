@@ -1,7 +1,16 @@
-"""Typed run configuration: dataclasses, presets, YAML load/save, command-line overrides, validation."""
+"""Typed run configuration: dataclasses, YAML load/save, command-line overrides, validation.
 
-from eacorl.config.loader import ConfigError, config_to_yaml, load_config, load_run_config, save_config
-from eacorl.config.schema import CmaesCfg, CodesignCfg, DesignCfg, EnvCfg, PpoCfg, RunCfg
+Task-agnostic: eacorl.tasks resolves a task and its presets and composes its config with these.
+"""
+
+from eacorl.config.loader import (
+    build_config,
+    compose_config,
+    config_to_yaml,
+    read_config_file,
+    save_config,
+)
+from eacorl.config.schema import CmaesCfg, CodesignCfg, ConfigError, DesignCfg, EnvCfg, PpoCfg, RunCfg
 
 __all__ = [
     "CmaesCfg",
@@ -11,8 +20,9 @@ __all__ = [
     "EnvCfg",
     "PpoCfg",
     "RunCfg",
+    "build_config",
+    "compose_config",
     "config_to_yaml",
-    "load_config",
-    "load_run_config",
+    "read_config_file",
     "save_config",
 ]

@@ -1,7 +1,10 @@
 """Build a RunCfg from defaults, a preset, a YAML file and `key.path=value` overrides, validating as it goes.
 
-Precedence, lowest first: dataclass defaults < preset (config/presets/<task>/<preset>.yaml) < --config file
-< command-line overrides. The result is printable (`config_to_yaml`) and saved with every run.
+Precedence, lowest first: dataclass defaults < the task's own defaults < preset < --config file <
+command-line overrides. The result is printable (`config_to_yaml`) and saved with every run.
+
+Nothing here knows a task: the caller (eacorl.tasks, the layer above) passes the task's reference, its
+config class and its preset file, so that config stays at the bottom of the package.
 """
 
 from __future__ import annotations
@@ -9,37 +12,33 @@ from __future__ import annotations
 import dataclasses
 import types
 import typing
-from importlib import resources
+from collections.abc import Mapping, Sequence
+from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any, Literal
 
 import yaml
 
-from eacorl.config.schema import ConfigError, RunCfg
-from eacorl.tasks import TASKS, task_config_class
+from eacorl.config.schema import DEFAULT_TASK, ConfigError, RunCfg
 from eacorl.utils.atomic import atomic_write_text
 
 
-def presets(task: str) -> list[str]:
-    folder = resources.files("eacorl.config") / "presets" / task
-    return sorted(p.name.removesuffix(".yaml") for p in folder.iterdir() if p.name.endswith(".yaml"))
-
-
-def load_config(
-    task: str = "chinup",
-    preset: str | None = None,
+def compose_config(
+    task: str,
+    task_config: type,
+    defaults: Mapping[str, Any] | None = None,
+    preset: Path | Traversable | None = None,
     config_file: str | Path | None = None,
-    overrides: list[str] | tuple[str, ...] = (),
+    overrides: Sequence[str] = (),
 ) -> RunCfg:
-    if task not in TASKS:
-        raise ConfigError(f"task: unknown task '{task}'; allowed: {sorted(TASKS)}")
+    """The RunCfg of `task` (its reference, saved as `task`) with `task_config` typing its task_cfg.
+
+    `defaults` are the task's own values under its preset (e.g. its robot); `preset` is a YAML file.
+    """
     raw: dict[str, Any] = {"task": task}
+    _merge(raw, _plain(defaults or {}))
     if preset is not None:
-        available = presets(task)
-        if preset not in available:
-            raise ConfigError(f"preset: unknown preset '{preset}' for task '{task}'; allowed: {available}")
-        text = (resources.files("eacorl.config") / "presets" / task / f"{preset}.yaml").read_text()
-        _merge(raw, _yaml_mapping(text, f"preset '{preset}'"))
+        _merge(raw, _yaml_mapping(preset.read_text(), f"preset '{preset}'"))
     if config_file is not None:
         path = Path(config_file)
         if not path.is_file():
@@ -47,28 +46,25 @@ def load_config(
         _merge(raw, _yaml_mapping(path.read_text(), f"config file '{path}'"))
     for item in overrides:
         _apply_override(raw, item)
-    if raw.get("task", task) != task:
+    if raw["task"] != task:
         raise ConfigError(f"task: the config says '{raw['task']}' but the run's task is '{task}'")
-    return build(raw)
+    return build_config(raw, task_config)
 
 
-def load_run_config(path: str | Path) -> RunCfg:
-    """Load a saved config.yaml exactly (no preset): a run repeats from it alone."""
+def read_config_file(path: str | Path) -> dict[str, Any]:
+    """The fields of a saved config.yaml, untyped: its `task` says which config class types them."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"config file '{path}' does not exist")
     raw = _yaml_mapping(path.read_text(), f"config file '{path}'")
-    return build(raw)
+    raw.setdefault("task", DEFAULT_TASK)
+    return raw
 
 
-def build(raw: dict[str, Any]) -> RunCfg:
+def build_config(raw: Mapping[str, Any], task_config: type) -> RunCfg:
     raw = dict(raw)
-    task = raw.get("task", "chinup")
-    if task not in TASKS:
-        raise ConfigError(f"task: unknown task '{task}'; allowed: {sorted(TASKS)}")
-    task_cfg = _from_dict(task_config_class(task), raw.pop("task_cfg", None) or {}, "task_cfg")
-    cfg = _from_dict(RunCfg, raw, "", extra={"task_cfg": task_cfg})
-    return cfg
+    task_cfg = _from_dict(task_config, raw.pop("task_cfg", None) or {}, "task_cfg")
+    return _from_dict(RunCfg, raw, "", extra={"task_cfg": task_cfg})
 
 
 def config_to_dict(cfg: Any) -> dict[str, Any]:

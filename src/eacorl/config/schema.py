@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+DEFAULT_TASK = "chinup"
+
 
 class ConfigError(ValueError):
     """A configuration value that is not allowed; the message names the field and what is allowed."""
@@ -37,7 +39,9 @@ class DesignCfg:
 
 @dataclass
 class CmaesCfg:
-    """PyCMA in the normalised space [0, 1]^G (see eacorl.design.design_space for the mapping)."""
+    """The outer loop in the normalised space [0, 1]^G (see eacorl.design.design_space for the mapping):
+    population and generations of whichever optimizer `codesign.optimizer` selects; parents, mean and step
+    size of CMA-ES (PyCMA)."""
 
     population_size: int = 50  # N_pop
     parents: int = 10  # CMA_mu
@@ -68,6 +72,9 @@ class CodesignCfg:
     """The two loops of SPEC.md section 1: how the policy is trained and carried across generations."""
 
     method: Literal["ea-corl", "pt-ft", "fixed"] = "ea-corl"
+    # The outer loop's optimizer, by registered name (eacorl.evolution.optimizer_names(): cmaes, optuna-tpe,
+    # and any registered with eacorl.evolution.register_optimizer or an 'eacorl.optimizers' entry point).
+    optimizer: str = "cmaes"
     base_iterations: int = 5000  # PPO iterations of the base (pre-trained) policy
     adaptation_iterations: int = 2500  # N_train: PPO iterations per generation
     adaptation_learning_rate: float = 1e-5  # fixed learning rate of the per-generation fine-tuning
@@ -87,6 +94,14 @@ class CodesignCfg:
         return max(1, self.base_iterations - self.adaptation_iterations)
 
     def __post_init__(self) -> None:
+        from eacorl.evolution.registry import optimizer_names  # here: the registry imports this module
+
+        names = optimizer_names()
+        require(
+            self.optimizer in names,
+            "optimizer",
+            f"'{self.optimizer}' is not a registered optimizer; registered: {', '.join(names)}",
+        )
         require(
             self.base_iterations >= 1, "base_iterations", f"must be at least 1, got {self.base_iterations}"
         )
@@ -190,10 +205,34 @@ class EnvCfg:
 
 
 @dataclass
+class SimCfg:
+    """The physics backend (eacorl.envs.backends): cpu (C MuJoCo's threaded rollout), warp (MuJoCo Warp on
+    the run's device: CUDA, or Warp's CPU device for tests), auto (warp where the device is CUDA and Warp
+    sees it, else cpu)."""
+
+    backend: str = "auto"
+    # warp only: contacts and constraint rows allocated per world; null: MuJoCo Warp's estimate for the
+    # model. A world that overflows them is reset like a blown-up one (and Warp prints which to raise).
+    nconmax: int | None = None
+    njmax: int | None = None
+
+    def __post_init__(self) -> None:
+        from eacorl.envs.backends import AUTO, backend_names  # here: the registry imports this module
+
+        names = [AUTO, *backend_names()]
+        require(self.backend in names, "backend", f"'{self.backend}' is not one of {', '.join(names)}")
+        for name in ("nconmax", "njmax"):
+            value = getattr(self, name)
+            require(value is None or value >= 1, name, f"must be at least 1 or null, got {value}")
+
+
+@dataclass
 class RunCfg:
     """Everything a run needs; saved as config.yaml in the run folder, from which the run can be repeated."""
 
-    task: str = "chinup"
+    # The task, as the run folder records it for every later command: a name registered in the entry point
+    # group eacorl.tasks, or an import path module:attribute of its eacorl.tasks.TaskDef.
+    task: str = DEFAULT_TASK
     seed: int = 0
     device: str = "cpu"
     design: DesignCfg = field(default_factory=DesignCfg)
@@ -201,7 +240,8 @@ class RunCfg:
     codesign: CodesignCfg = field(default_factory=CodesignCfg)
     ppo: PpoCfg = field(default_factory=PpoCfg)
     env: EnvCfg = field(default_factory=EnvCfg)
-    task_cfg: Any = None  # the task's own dataclass (rewards, start state, ...), typed by the task registry
+    sim: SimCfg = field(default_factory=SimCfg)
+    task_cfg: Any = None  # the task's own dataclass (rewards, start state, ...): TaskDef.config
 
     def __post_init__(self) -> None:
         require(

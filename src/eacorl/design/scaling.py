@@ -1,25 +1,16 @@
-"""Scaling laws: how a design factor changes a joint's actuator.
-
-A law is a pure function of the default (factor 1) joint figures and the factor. Gear ratios are the first
-kind; another kind of design parameter (link length, mass, spring stiffness) adds a law here and the
-simulator fields it writes, without touching the optimiser or the loops.
-"""
+"""The gear-ratio law: a design factor d scales a joint's actuator (the law SPEC.md section 2 names)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from eacorl.design.hardware import HARDWARE_KINDS, HardwareValue
+from eacorl.design.laws import ActuatorLaw, ScaledLimits
 
-@dataclass(frozen=True)
-class ScaledLimits:
-    """Per-joint actuator figures of a batch of designs, each array [n_designs, n_joints]."""
-
-    torque: np.ndarray
-    velocity: np.ndarray
-    armature: np.ndarray
-    back_emf_damping: np.ndarray
+if TYPE_CHECKING:
+    from eacorl.design.design_space import DesignGroup
 
 
 def gear_ratio_law(
@@ -43,4 +34,38 @@ def gear_ratio_law(
     return ScaledLimits(torque=tau, velocity=qdot, armature=arm, back_emf_damping=damping)
 
 
-SCALING_LAWS = {"gear_ratio": gear_ratio_law}
+class GearRatioLaw(ActuatorLaw):
+    """Gear ratios; the group's `actuators` are its original drives in hardware units (1:N or mm)."""
+
+    name = "gear_ratio"
+    meaning = (
+        "gear ratio d: tau_max = tau·d (N·m), qdot_max = qdot/d (rad/s); physical actuator model: "
+        "armature·d², back-EMF damping tau_max/qdot_max"
+    )
+
+    def scale_limits(
+        self,
+        torque: np.ndarray,
+        velocity: np.ndarray,
+        armature: np.ndarray,
+        factor: np.ndarray,
+        physical: bool,
+    ) -> ScaledLimits:
+        return gear_ratio_law(torque, velocity, armature, factor, physical)
+
+    def hardware_values(self, group: DesignGroup, factor: float) -> list[HardwareValue]:
+        return [
+            HardwareValue(
+                group.name,
+                act.name,
+                act.kind,
+                factor,
+                act.original,
+                HARDWARE_KINDS[act.kind].designed(act.original, factor),
+                self.name,
+            )
+            for act in group.actuators
+        ]
+
+
+GEAR_RATIO = GearRatioLaw()

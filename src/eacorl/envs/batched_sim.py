@@ -1,19 +1,23 @@
 """N environments stepped together with MuJoCo's threaded rollout, one MjModel per design.
 
-The environments of one design share that design's MjModel; a design writes its actuator force ranges
-(torque limits) and, with the physical actuator model, its armature and back-EMF damping into it. The state
+The environments of one design share that design's MjModel: the robot's with the design's model laws
+applied (link length compiles a model per design; mass and stiffness write fields), then its actuator force
+ranges (torque limits) and, with the physical actuator model, its armature and back-EMF damping. The state
 of all environments is one array [N, nstate] (mjSTATE_FULLPHYSICS: time, qpos, qvel, act, ...); every
 call steps all of them in C threads, with no Python loop over environments.
+
+It implements eacorl.envs.simulator.Simulator: its torch tensors (float64, CPU) share memory with the
+NumPy arrays that MuJoCo writes, so the env and the tasks read the state without a copy.
 """
 
 from __future__ import annotations
 
-import copy
 import os
 
 import mujoco
 import mujoco.rollout
 import numpy as np
+import torch
 
 from eacorl.design.expansion import expand_to_envs
 from eacorl.envs.robot import Robot
@@ -22,6 +26,9 @@ _FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
 class BatchedSim:
+    device = torch.device("cpu")
+    dtype = torch.float64
+
     def __init__(self, robot: Robot, num_envs: int, decimation: int, num_threads: int = 0) -> None:
         self.robot = robot
         self.num_envs = num_envs
@@ -35,27 +42,28 @@ class BatchedSim:
         self._qpos = slice(1, 1 + m.nq)
         self._qvel = slice(1 + m.nq, 1 + m.nq + m.nv)
         self.state = np.zeros((num_envs, self.nstate))
-        self.site_pos = np.zeros((num_envs, len(robot.sites), 3))
+        self._site_pos = np.zeros((num_envs, len(robot.sites), 3))
+        self._contact_force = np.zeros((num_envs, len(robot.contact_sensors), 3))
+        # Views that share memory with the arrays above (written in place only).
+        state = torch.from_numpy(self.state)
+        self.time, self.qpos, self.qvel = state[:, 0], state[:, self._qpos], state[:, self._qvel]
+        self.site_pos = torch.from_numpy(self._site_pos)
+        self.contact_force = torch.from_numpy(self._contact_force)
+        # Sensor data columns of the site positions and contact forces, [S, 3] and [C, 3].
+        self._site_cols = robot.site_sensor_adr[:, None] + np.arange(3)
+        self._contact_cols = robot.contact_sensor_adr[:, None] + np.arange(3)
         # Preallocated rollout buffers: rollout writes every substep; only the last is kept.
         self._control = np.zeros((num_envs, decimation, m.nu))
         self._state_out = np.empty((num_envs, decimation, self.nstate))
         self._sensor_out = np.empty((num_envs, decimation, m.nsensordata))
         self.set_designs(robot.space.original()[None, :])
 
-    @property
-    def qpos(self) -> np.ndarray:
-        return self.state[:, self._qpos]
-
-    @property
-    def qvel(self) -> np.ndarray:
-        return self.state[:, self._qvel]
-
-    @property
-    def time(self) -> np.ndarray:
-        return self.state[:, 0]
-
     def set_designs(self, designs: np.ndarray) -> None:
-        """Give each design its own model copy; environment k runs design k // (N / n_designs)."""
+        """Give each design its own model; environment k runs design k // (N / n_designs).
+
+        A design's model is the robot's with its model laws applied (Robot.design_model: a copy with fields
+        written, or a compile where geometry changes), then its actuator limits written here.
+        """
         robot = self.robot
         space = robot.space
         designs = np.atleast_2d(space.validate(designs))
@@ -63,42 +71,47 @@ class BatchedSim:
         self.designs = designs
         limits = space.scaled_limits(designs, robot.torque, robot.velocity, robot.armature)
         self.models = []
-        for k in range(len(designs)):  # a loop over the few designs, once per generation
-            model = copy.copy(robot.model)
+        for k, design in enumerate(designs):  # a loop over the few designs, once per generation
+            model = robot.design_model(design)
             model.actuator_forcerange[robot.actuator_ids] = np.stack(
                 [-limits.torque[k], limits.torque[k]], axis=1
             )
             if space.physical_actuators:
                 model.dof_armature[robot.dof_adr] = limits.armature[k]
                 model.dof_damping[robot.dof_adr] = robot.damping + limits.back_emf_damping[k]
+            if space.physical_actuators or robot.needs_set_const:
+                # MuJoCo folds armature and masses into the mass matrix (and the solver's weights) through
+                # constants that only mj_setConst derives (dof_M0 among them); without it the written
+                # armature or mass never acts on the motion.
+                mujoco.mj_setConst(model, mujoco.MjData(model))
             self.models.append(model)
         self._env_models = [self.models[k] for k in self.design_index]
-        self.tau_max = limits.torque[self.design_index]
-        self.qd_max = limits.velocity[self.design_index]
+        self.tau_max = torch.from_numpy(limits.torque[self.design_index])
+        self.qd_max = torch.from_numpy(limits.velocity[self.design_index])
 
-    def set_state(self, env_ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
-        """Put environments env_ids in states (qpos, qvel) at time 0 and evaluate their site positions."""
-        if len(env_ids) == 0:
+    def set_state(self, env_ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
+        """Put environments env_ids in states (qpos, qvel) at time 0 and evaluate their sensors."""
+        ids = env_ids.numpy()
+        if len(ids) == 0:
             return
-        state = np.zeros((len(env_ids), self.nstate))
-        state[:, self._qpos] = qpos
-        state[:, self._qvel] = qvel
-        self.state[env_ids] = state
+        state = np.zeros((len(ids), self.nstate))
+        state[:, self._qpos] = qpos.numpy()
+        state[:, self._qvel] = qvel.numpy()
+        self.state[ids] = state
         # Sensors of a rollout step are evaluated before it integrates: one step from the new states gives
-        # their exact site positions; the stepped state itself is thrown away.
+        # their exact values; the stepped state itself is thrown away.
         _, sensors = self._rollout.rollout(
-            [self._env_models[i] for i in env_ids],
+            [self._env_models[i] for i in ids],
             self._data,
             state,
-            np.zeros((len(env_ids), 1, self.robot.model.nu)),
+            np.zeros((len(ids), 1, self.robot.model.nu)),
         )
-        # An explicit site count: reshape(n, -1, 3) cannot infer -1 from an empty array (no sites).
-        n_sites = len(self.robot.sites)
-        self.site_pos[env_ids] = sensors[:, 0].reshape(len(env_ids), n_sites, 3)
+        self._site_pos[ids] = sensors[:, 0][:, self._site_cols]
+        self._contact_force[ids] = sensors[:, 0][:, self._contact_cols]
 
-    def step(self, control: np.ndarray) -> None:
+    def step(self, control: torch.Tensor) -> None:
         """Hold control [N, nu] for `decimation` physics steps of every environment."""
-        self._control[:] = control[:, None, :]
+        self._control[:] = control.numpy()[:, None, :]
         self._rollout.rollout(
             self._env_models,
             self._data,
@@ -110,4 +123,6 @@ class BatchedSim:
             sensordata=self._sensor_out,
         )
         self.state[:] = self._state_out[:, -1]
-        self.site_pos[:] = self._sensor_out[:, -1].reshape(self.num_envs, len(self.robot.sites), 3)
+        self._site_pos[:] = self._sensor_out[:, -1][:, self._site_cols]
+        # The mean over the substeps: what the contacts carried over the whole policy step.
+        self._contact_force[:] = self._sensor_out[:, :, self._contact_cols].mean(axis=1)

@@ -1,42 +1,47 @@
 """A robot: a model file MuJoCo loads (MJCF or URDF) plus its design map, compiled with PD actuators.
 
-Nothing here is specific to a robot. The model file carries no actuators for the design joints; `Robot`
-adds one PD actuator per design joint with MjSpec, so that PD torques are computed and clipped inside
-MuJoCo at every physics substep (not once per policy step in Python):
+Nothing here is specific to a robot. Each design joint gets exactly one actuator in eacorl's PD form, the
+model's own converted in place or eacorl's added (the design map's `model_actuators`, see
+eacorl.design.actuators), so that PD torques are computed and clipped inside MuJoCo at every physics
+substep (not once per policy step in Python):
 
     force = clip(kp u - kp q - kd qd, -tau_max, tau_max),   u = q* + (kd / kp) qd*
 
 which is kp (q* - q) + kd (qd* - qd) for a position target q* and a velocity target qd*, as one control u.
+`Robot.control` turns targets into the whole control vector: u on the design joints' actuators
+(`actuator_ids`), the home keyframe's control (else 0) on any other actuator of the model.
+
+A design's model (`design_model`) applies the design map's model laws: fields written into a copy of the
+compiled model (mass, stiffness), or, where geometry changes (link_length), the robot's MjSpec edited and
+compiled for that design. Actuator limits are BatchedSim's to write.
 """
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Sequence
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
+from eacorl.design.actuators import ModelChange, actuator_mode
 from eacorl.design.design_map import DesignMap
 from eacorl.design.design_space import DesignError
+from eacorl.design.laws import ModelEdit
+from eacorl.design.model_file import compile_spec, load_spec
+from eacorl.envs.task import ContactSensor
+
+__all__ = ["Robot", "load_spec"]  # load_spec: where scripts have always found it
 
 _ACTUATED_JOINTS = (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
-
-
-def load_spec(path: Path) -> mujoco.MjSpec:
-    """Parse a model file; a missing file or a file MuJoCo rejects becomes a DesignError naming it."""
-    if not path.is_file():
-        raise DesignError(f"model file '{path}' does not exist")
-    try:
-        return mujoco.MjSpec.from_file(str(path))
-    except ValueError as err:
-        raise DesignError(f"MuJoCo cannot load model file '{path}': {err}") from None
 
 
 class Robot:
     """The compiled model of a design map, with the index arrays of its design joints and task sites.
 
-    Per-joint arrays are in the order of `design_map.space.joints`.
+    Per-joint arrays are in the order of `design_map.space.joints`. `changes` lists every change made to
+    the model file's model (actuators added, replaced, used, kept; sensors added, retargeted, kept).
     """
 
     def __init__(
@@ -45,28 +50,25 @@ class Robot:
         model_path: Path | str | None = None,
         sites: Sequence[str] = (),
         home_key: str = "home",
+        contact_sensors: Sequence[ContactSensor] = (),
     ) -> None:
         self.design_map = design_map
         self.space = design_map.space
         self.path = Path(model_path) if model_path is not None else design_map.model_path
+        where = f"model file '{self.path}'"
         spec = load_spec(self.path)
         joints = self.space.joints
         self._check_joints(spec, joints)
-        for joint, kp, kd, tau in zip(joints, design_map.kp, design_map.kd, design_map.torque, strict=True):
-            if kp <= 0:
-                # u = q* + (kd/kp) qd* needs kp > 0; a pure velocity servo would need another actuator form.
-                raise DesignError(f"design joint '{joint}' has kp = {kp:g}; the PD controller needs kp > 0")
-            spec.add_actuator(
-                name=f"pd_{joint}",
-                target=joint,
-                trntype=mujoco.mjtTrn.mjTRN_JOINT,
-                gaintype=mujoco.mjtGain.mjGAIN_FIXED,
-                gainprm=[kp] + [0.0] * 9,
-                biastype=mujoco.mjtBias.mjBIAS_AFFINE,
-                biasprm=[0.0, -kp, -kd] + [0.0] * 7,
-                forcelimited=mujoco.mjtLimited.mjLIMITED_TRUE,
-                forcerange=[-tau, tau],
+        installed = actuator_mode(design_map.model_actuators, f"design map '{design_map.path}'").install(
+            spec, joints, design_map.torque, design_map.kp, design_map.kd, where
+        )
+        changes = list(installed.changes)
+        changes += [
+            ModelChange(
+                "sensor kept", f"'{s.name}' ({mujoco.mjtSensor(s.type).name.removeprefix('mjSENS_').lower()})"
             )
+            for s in spec.sensors
+        ]
         known_sites = [s.name for s in spec.sites]
         for site in sites:
             if site not in known_sites:
@@ -74,36 +76,41 @@ class Robot:
                     f"model '{self.path}' has no site '{site}'; its sites: {', '.join(known_sites)}"
                 )
             spec.add_sensor(
-                name=f"pos_{site}",
+                name=f"eacorl_pos_{site}",
                 type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
                 objtype=mujoco.mjtObj.mjOBJ_SITE,
                 objname=site,
             )
-        try:
-            self.model = spec.compile()
-        except ValueError as err:
-            raise DesignError(f"MuJoCo cannot compile model file '{self.path}': {err}") from None
-        if self.model.nsensor != len(sites):
-            raise DesignError(
-                f"model '{self.path}' defines its own sensors; the env only reads the ones it adds"
-            )
+            changes.append(ModelChange("sensor added", f"'eacorl_pos_{site}' (position of site {site})"))
+        for sensor in contact_sensors:
+            self._add_contact_sensor(spec, sensor)
+            changes.append(ModelChange("sensor added", f"'eacorl_contact_{sensor.name}' (net contact force)"))
+        self.changes = tuple(changes)
+        self.model = compile_spec(spec, where)
+        # The env reads its own sensors by address; sensors the model file defines stay as they are.
+        sensor_adr = {
+            self.model.sensor(i).name: int(self.model.sensor_adr[i]) for i in range(self.model.nsensor)
+        }
+        self.site_sensor_adr = np.array([sensor_adr[f"eacorl_pos_{s}"] for s in sites], dtype=int)
+        self.contact_sensor_adr = np.array(
+            [sensor_adr[f"eacorl_contact_{c.name}"] for c in contact_sensors], dtype=int
+        )
+        self.contact_sensors = tuple(contact_sensors)
         m = self.model
         joint_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints])
         self.sites = tuple(sites)
         self.qpos_adr = m.jnt_qposadr[joint_ids].copy()
         self.dof_adr = m.jnt_dofadr[joint_ids].copy()
-        self.actuator_ids = np.array(
-            [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"pd_{j}") for j in joints]
-        )
+        self.actuator_ids = np.array([act.id for act in installed.actuators], dtype=int)
         self.site_ids = np.array(
             [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for s in sites], dtype=int
         )
         # Joints without a range get infinite bounds, so target clipping and the limit term ignore them.
         limited = m.jnt_limited[joint_ids].astype(bool)
         self.q_range = np.where(limited[:, None], m.jnt_range[joint_ids], [-np.inf, np.inf])
-        self.kp = design_map.kp
-        self.kd = design_map.kd
-        self.torque = design_map.torque
+        self.kp = installed.kp
+        self.kd = installed.kd
+        self.torque = installed.torque
         self.velocity = design_map.velocity
         # Armature and passive damping at factor 1 are the model file's (the design map does not repeat them).
         self.armature = m.dof_armature[self.dof_adr].copy()
@@ -111,7 +118,38 @@ class Robot:
         key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, home_key)
         self.home_qpos = (m.key_qpos[key] if key >= 0 else m.qpos0).copy()
         self.home_q = self.home_qpos[self.qpos_adr]
+        # The control of the model's other actuators (the design joints' is overwritten by `control`).
+        self.ctrl0 = (m.key_ctrl[key] if key >= 0 else np.zeros(m.nu)).copy()
         self.timestep = float(m.opt.timestep)
+        self._spec = spec
+        self._edits: list[tuple[int, ModelEdit]] = [
+            (gi, group.design_law.prepare(group, spec, m, f"{where}, group '{group.name}'"))
+            for gi, group in self.space.model_groups
+        ]
+        self.compiles_per_design = any(edit.compiles for _, edit in self._edits)
+        self.needs_set_const = any(edit.set_const for _, edit in self._edits)
+
+    def design_model(self, design: np.ndarray) -> mujoco.MjModel:
+        """A new model of `design` ([G] factors) with every model law applied (not the actuator limits).
+
+        Built from the robot's own spec and model alone, so a design gives the same model whatever other
+        designs are built beside it. The caller runs mj_setConst where `needs_set_const` (once, after
+        writing its own fields).
+        """
+        design = self.space.validate(np.asarray(design, dtype=float))
+        if self.compiles_per_design:
+            spec = self._spec.copy()
+            for gi, edit in self._edits:
+                edit.edit_spec(spec, float(design[gi]))
+            groups = [self.space.groups[gi] for gi, edit in self._edits if edit.compiles]
+            laws = ", ".join(f"{g.law} (group {g.name})" for g in groups)
+            described = ", ".join(f"{k}={v:g}" for k, v in self.space.as_dict(design).items())
+            model = compile_spec(spec, f"the model of design {described} under the laws {laws}")
+        else:
+            model = copy.copy(self.model)
+        for gi, edit in self._edits:
+            edit.write_model(model, float(design[gi]))
+        return model
 
     def _check_joints(self, spec: mujoco.MjSpec, joints: Sequence[str]) -> None:
         by_name = {j.name: j for j in spec.joints}
@@ -126,10 +164,49 @@ class Robot:
                     f"design joint '{joint}' in model '{self.path}' is not a hinge or slide joint"
                 )
 
+    def _add_contact_sensor(self, spec: mujoco.MjSpec, sensor: ContactSensor) -> None:
+        kinds = {"geom": mujoco.mjtObj.mjOBJ_GEOM, "body": mujoco.mjtObj.mjOBJ_BODY}
+        names = {"geom": {g.name for g in spec.geoms}, "body": {b.name for b in spec.bodies}}
+        sides = []
+        for side in ("1", "2"):
+            given = [
+                (kind, getattr(sensor, kind + side))
+                for kind in ("geom", "body", "subtree")
+                if getattr(sensor, kind + side) is not None
+            ]
+            if len(given) > 1:
+                raise DesignError(f"contact sensor '{sensor.name}' names more than one object on side {side}")
+            if given:
+                kind, name = given[0]
+                if name not in names["geom" if kind == "geom" else "body"]:
+                    raise DesignError(
+                        f"contact sensor '{sensor.name}': model '{self.path}' has no "
+                        f"{'geom' if kind == 'geom' else 'body'} '{name}'"
+                    )
+                # A subtree is matched by its root body (MuJoCo's mjOBJ_XBODY).
+                sides.append((mujoco.mjtObj.mjOBJ_XBODY if kind == "subtree" else kinds[kind], name))
+            else:
+                sides.append((mujoco.mjtObj.mjOBJ_UNKNOWN, ""))
+        (objtype, objname), (reftype, refname) = sides
+        spec.add_sensor(
+            name=f"eacorl_contact_{sensor.name}",
+            type=mujoco.mjtSensor.mjSENS_CONTACT,
+            objtype=objtype,
+            objname=objname,
+            reftype=reftype,
+            refname=refname,
+            # data = force (bit mjCONDATA_FORCE), reduce = net force (3): one world-frame 3-vector.
+            intprm=[1 << int(mujoco.mjtConDataField.mjCONDATA_FORCE), 3, 1],
+        )
+
     def joint_names(self) -> list[str]:
         m = self.model
         return [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, i) or f"<joint {i}>" for i in range(m.njnt)]
 
     def control(self, q_target: np.ndarray, qd_target: np.ndarray) -> np.ndarray:
-        """The actuator control u [N, J] of position and velocity targets."""
-        return q_target + (self.kd / self.kp) * qd_target
+        """The whole actuator control [..., nu] of position and velocity targets [..., J]."""
+        u = q_target + (self.kd / self.kp) * qd_target
+        ctrl = np.empty((*u.shape[:-1], self.model.nu))
+        ctrl[...] = self.ctrl0
+        ctrl[..., self.actuator_ids] = u
+        return ctrl

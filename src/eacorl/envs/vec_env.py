@@ -1,12 +1,17 @@
-"""CodesignVecEnv: rsl_rl's VecEnv over a BatchedSim and any Task (eacorl.envs.task).
+"""CodesignVecEnv: rsl_rl's VecEnv over a Simulator backend and any Task (eacorl.envs.task).
 
 One policy step: actions -> position/velocity targets -> one PD control per joint, held for `decimation`
-physics substeps (MuJoCo applies and clips the PD torque at each) -> Frame -> rewards, terminations ->
-auto-reset of finished environments -> observations. All of it on batched arrays.
+physics substeps (the simulator applies and clips the PD torque at each) -> Frame -> rewards,
+terminations -> auto-reset of finished environments -> observations. All of it on batched torch tensors
+on the simulator's device: nothing of the state goes to the host on a step. Like Isaac Lab and mjlab, the
+env finds the finished environments' indices (one small device-to-host sync a step) to reset them.
 
 A simulation that blows up (non-finite state, or MuJoCo resetting the data after a bad acceleration, seen as
 the time jumping back) terminates that environment with zero reward, is reset and is counted in
 extras["log"]["Metrics/nan_resets"]; the run goes on.
+
+Every entry point runs in torch.inference_mode: rsl_rl steps the env in it, so the env's buffers are
+inference tensors, which may only be updated in place inside it (a reset from set_designs included).
 """
 
 from __future__ import annotations
@@ -20,42 +25,48 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from eacorl.config.schema import EnvCfg
-from eacorl.envs.batched_sim import BatchedSim
+from eacorl.envs.simulator import Simulator
 from eacorl.envs.task import Frame, Task
 
 
 class CodesignVecEnv(VecEnv):
-    def __init__(
-        self,
-        sim: BatchedSim,
-        task: Task,
-        env_cfg: EnvCfg,
-        device: str = "cpu",
-        seed: int = 0,
-        cfg: Any = None,
-    ) -> None:
+    def __init__(self, sim: Simulator, task: Task, env_cfg: EnvCfg, seed: int = 0, cfg: Any = None) -> None:
         self.sim = sim
         self.task = task
-        self.robot = sim.robot
-        self.num_envs = sim.num_envs
-        self.num_joints = len(self.robot.qpos_adr)
-        self.num_actions = 2 * self.num_joints
-        self.dt = self.robot.timestep * sim.decimation
+        self.robot = robot = sim.robot
+        self.num_envs = n = sim.num_envs
+        self.num_joints = j = len(robot.qpos_adr)
+        self.num_actions = 2 * j
+        self.dt = robot.timestep * sim.decimation
         self.max_episode_length = math.ceil(env_cfg.episode_length_s / self.dt - 1e-9)
-        self.device = device
+        self.device = device = sim.device
         self.cfg = cfg if cfg is not None else env_cfg
-        self.episode_length_buf = torch.zeros(self.num_envs, dtype=torch.long, device=device)
-        self.nan_resets = 0  # over the env's lifetime
-        self._rng = np.random.default_rng(seed)
-        n, j = self.num_envs, self.num_joints
-        self._actions = np.zeros((n, 2 * j))
-        self._prev_actions = np.zeros((n, 2 * j))
-        self._q_target = np.tile(self.robot.home_q, (n, 1))
-        self._qd_target = np.zeros((n, j))
-        self._qd_prev = np.zeros((n, j))
-        self._episode_sums = {name: np.zeros(n) for name in task.reward_weights}
-        self._episode_success = np.zeros(n, dtype=bool)
-        self._episode_max: dict[str, np.ndarray] = {}
+
+        def tensor(array: Any) -> torch.Tensor:
+            return torch.as_tensor(np.asarray(array), dtype=sim.dtype, device=device)
+
+        self._qpos_adr = torch.as_tensor(robot.qpos_adr, device=device)
+        self._dof_adr = torch.as_tensor(robot.dof_adr, device=device)
+        self._home_q = tensor(robot.home_q)
+        self._q_lo, self._q_hi = tensor(robot.q_range[:, 0]), tensor(robot.q_range[:, 1])
+        self._kp, self._kd = tensor(robot.kp), tensor(robot.kd)
+        # The whole actuator control: u on the design joints' actuators, the model's own elsewhere.
+        self._actuator_ids = torch.as_tensor(robot.actuator_ids, device=device)
+        self._control = tensor(robot.ctrl0).repeat(n, 1)
+        self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=device)
+        self.nan_resets = torch.zeros((), dtype=torch.long, device=device)  # over the env's lifetime
+        self._generator = torch.Generator(device=device)
+        self._generator.manual_seed(seed)
+        zeros = torch.zeros((n, 2 * j), dtype=sim.dtype, device=device)
+        self._actions, self._prev_actions = zeros.clone(), zeros.clone()
+        self._q_target = self._home_q.repeat(n, 1)
+        self._qd_target = torch.zeros((n, j), dtype=sim.dtype, device=device)
+        self._qd_prev = torch.zeros((n, j), dtype=sim.dtype, device=device)
+        self._episode_sums = {
+            name: torch.zeros(n, dtype=sim.dtype, device=device) for name in task.reward_weights
+        }
+        self._episode_success = torch.zeros(n, dtype=torch.bool, device=device)
+        self._episode_max: dict[str, torch.Tensor] = {}
         self.set_penalty_ramp(0, 0)
         self.set_designs(sim.designs)
 
@@ -66,7 +77,7 @@ class CodesignVecEnv(VecEnv):
 
     def seed(self, seed: int) -> None:
         """Reseed the reset noise; with the same seed the env repeats itself exactly."""
-        self._rng = np.random.default_rng(seed)
+        self._generator.manual_seed(seed)
 
     def set_penalty_ramp(self, start_step: int, ramp_steps: int) -> None:
         """Scale the task's penalty_terms by min(1, (start_step + s) / ramp_steps) at the s-th step from now.
@@ -80,113 +91,122 @@ class CodesignVecEnv(VecEnv):
     def penalty_scale(self) -> float:
         return 1.0 if self._ramp_steps == 0 else min(1.0, self._ramp_step / self._ramp_steps)
 
+    @torch.inference_mode()
     def set_designs(self, designs: np.ndarray) -> None:
         """Run designs [n_designs, G] from now on (N must be a multiple of n_designs); resets every env."""
         self.sim.set_designs(designs)
-        self._design_obs = self._tensor(self.sim.designs[self.sim.design_index])
+        self._design_obs = torch.as_tensor(
+            self.sim.designs[self.sim.design_index], dtype=torch.float32, device=self.device
+        )
         self.reset()
 
+    @torch.inference_mode()
     def reset(self) -> TensorDict:
-        self._reset(np.arange(self.num_envs))
+        self._reset(torch.arange(self.num_envs, device=self.device))
         self._obs = self._observations(self._frame())
         return self._obs
 
     def get_observations(self) -> TensorDict:
         return self._obs
 
+    @torch.inference_mode()
     def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
-        sim, robot, task = self.sim, self.robot, self.task
+        sim, task = self.sim, self.task
         # A policy that emits NaN must not crash the simulation: such actions become 0.
-        a = actions.detach().cpu().numpy().astype(np.float64)
-        a = np.clip(np.nan_to_num(a, nan=0.0), -task.clip_actions, task.clip_actions)
+        a = actions.detach().to(device=self.device, dtype=sim.dtype)
+        a = torch.nan_to_num(a, nan=0.0).clamp(-task.clip_actions, task.clip_actions)
         self._prev_actions, self._actions = self._actions, a
-        self._qd_prev = sim.qvel[:, robot.dof_adr].copy()
-        lo, hi = robot.q_range.T
+        self._qd_prev = sim.qvel[:, self._dof_adr]
         j = self.num_joints
-        self._q_target = np.clip(robot.home_q + task.action_scale * a[:, :j], lo, hi)
-        self._qd_target = np.clip(task.velocity_scale * a[:, j:], -sim.qd_max, sim.qd_max)
-        expected_time = sim.time + sim.decimation * robot.timestep
-        sim.step(robot.control(self._q_target, self._qd_target))
+        self._q_target = torch.clamp(self._home_q + task.action_scale * a[:, :j], self._q_lo, self._q_hi)
+        self._qd_target = torch.clamp(task.velocity_scale * a[:, j:], -sim.qd_max, sim.qd_max)
+        expected_time = sim.time + sim.decimation * self.robot.timestep
+        # u = q* + (kd / kp) qd*: the PD actuators' control (eacorl.envs.robot.Robot.control)
+        self._control[:, self._actuator_ids] = self._q_target + (self._kd / self._kp) * self._qd_target
+        sim.step(self._control)
 
         blown_up = ~(
-            np.isfinite(sim.state).all(axis=1)
-            & np.isfinite(sim.site_pos).all(axis=(1, 2))
-            & (np.abs(sim.time - expected_time) < 0.5 * robot.timestep)
+            torch.isfinite(sim.qpos).all(dim=1)
+            & torch.isfinite(sim.qvel).all(dim=1)
+            & torch.isfinite(sim.site_pos).flatten(1).all(dim=1)
+            & torch.isfinite(sim.contact_force).flatten(1).all(dim=1)
+            & ((sim.time - expected_time).abs() < 0.5 * self.robot.timestep)
         )
         frame = self._frame()
-        with np.errstate(all="ignore"):  # rows that blew up hold NaN; they are zeroed below
-            terms = task.reward_terms(frame)
-            terminated = task.terminated(frame) | blown_up
-            success = task.success(frame) & ~blown_up
-            metrics = task.episode_metrics(frame)
-        reward = np.zeros(self.num_envs)
+        terms = task.reward_terms(frame)
+        terminated = task.terminated(frame) | blown_up
+        success = task.success(frame) & ~blown_up
+        metrics = task.episode_metrics(frame)
+        reward = torch.zeros(self.num_envs, dtype=sim.dtype, device=self.device)
         penalty_scale = self.penalty_scale
         self._ramp_step += 1
-        for name, weight in task.reward_weights.items():
+        for name, weight in task.reward_weights.items():  # a loop over the few reward terms
             if name in task.penalty_terms:
                 weight *= penalty_scale
-            weighted = np.where(blown_up, 0.0, weight * terms[name])
+            # torch.where, not a product: a blown-up row holds NaN, and NaN * 0 is NaN.
+            weighted = torch.where(blown_up, 0.0, weight * terms[name])
             reward += weighted
             self._episode_sums[name] += weighted
         self._episode_success |= success
         for name, value in metrics.items():
-            best = self._episode_max.setdefault(name, np.full(self.num_envs, -np.inf))
-            self._episode_max[name] = np.where(blown_up, best, np.maximum(best, value))
+            best = self._episode_max.setdefault(
+                name, torch.full((self.num_envs,), -math.inf, dtype=sim.dtype, device=self.device)
+            )
+            self._episode_max[name] = torch.where(blown_up, best, torch.maximum(best, value))
         # episode_length_buf is the truth: rsl_rl may randomise it (init_at_random_ep_len).
         self.episode_length_buf += 1
-        steps = self.episode_length_buf.cpu().numpy()
-        time_outs = (steps >= self.max_episode_length) & ~terminated
+        time_outs = (self.episode_length_buf >= self.max_episode_length) & ~terminated
         dones = terminated | time_outs
-        nan_count = int(blown_up.sum())
+        nan_count = blown_up.sum()
         self.nan_resets += nan_count
 
-        log: dict[str, float] = {
-            "Metrics/nan_resets": float(nan_count),
-            "Metrics/nan_resets_total": float(self.nan_resets),
+        log: dict[str, Any] = {
+            "Metrics/nan_resets": nan_count.float(),
+            "Metrics/nan_resets_total": self.nan_resets.float(),
             "Metrics/penalty_scale": penalty_scale,
         }
-        done_ids = np.flatnonzero(dones)
         extras: dict[str, Any] = {
-            "time_outs": torch.from_numpy(time_outs).to(self.device),
-            "episode_success": self._tensor(self._episode_success.astype(np.float64)),
+            "time_outs": time_outs,
+            "episode_success": self._episode_success.float(),
             # Per-env episode maxima so far (valid where dones): the per-design figures of an evaluation.
-            "episode_metrics": {name: self._tensor(maxima) for name, maxima in self._episode_max.items()},
+            "episode_metrics": {name: maxima.float() for name, maxima in self._episode_max.items()},
             "log": log,
         }
+        done_ids = dones.nonzero().squeeze(1)
         if len(done_ids):
             for name, sums in self._episode_sums.items():
-                log[f"Episode_Reward/{name}"] = float(sums[done_ids].mean())
-            log["Episode_Metric/success_rate"] = float(self._episode_success[done_ids].mean())
+                log[f"Episode_Reward/{name}"] = sums[done_ids].mean()
+            log["Episode_Metric/success_rate"] = self._episode_success[done_ids].float().mean()
             for name, maxima in self._episode_max.items():
-                log[f"Episode_Metric/{name}_max"] = float(maxima[done_ids].mean())
-            log["Episode_Termination/terminated"] = float(terminated[done_ids].mean())
-            log["Episode_Termination/time_out"] = float(time_outs[done_ids].mean())
+                log[f"Episode_Metric/{name}_max"] = maxima[done_ids].mean()
+            log["Episode_Termination/terminated"] = terminated[done_ids].float().mean()
+            log["Episode_Termination/time_out"] = time_outs[done_ids].float().mean()
             self._reset(done_ids)
             frame = self._frame()
         self._obs = self._observations(frame)
-        return self._obs, self._tensor(reward), torch.from_numpy(dones).to(self.device), extras
+        return self._obs, reward.float(), dones, extras
 
-    def _reset(self, env_ids: np.ndarray) -> None:
-        qpos, qvel = self.task.reset_state(self._rng, len(env_ids))
+    def _reset(self, env_ids: torch.Tensor) -> None:
+        qpos, qvel = self.task.reset_state(self._generator, len(env_ids))
         self.sim.set_state(env_ids, qpos, qvel)
         self._actions[env_ids] = 0.0
         self._prev_actions[env_ids] = 0.0
         # Targets at the start pose, so that the first frame's PD torque is zero.
-        self._q_target[env_ids] = qpos[:, self.robot.qpos_adr]
+        self._q_target[env_ids] = qpos[:, self._qpos_adr]
         self._qd_target[env_ids] = 0.0
-        self._qd_prev[env_ids] = qvel[:, self.robot.dof_adr]
-        self.episode_length_buf[torch.from_numpy(env_ids).to(self.device)] = 0
+        self._qd_prev[env_ids] = qvel[:, self._dof_adr]
+        self.episode_length_buf[env_ids] = 0
         for sums in self._episode_sums.values():
             sums[env_ids] = 0.0
         self._episode_success[env_ids] = False
         for maxima in self._episode_max.values():
-            maxima[env_ids] = -np.inf
+            maxima[env_ids] = -math.inf
 
     def _frame(self) -> Frame:
-        sim, robot = self.sim, self.robot
-        q = sim.qpos[:, robot.qpos_adr]
-        qd = sim.qvel[:, robot.dof_adr]
-        pd_torque = robot.kp * (self._q_target - q) + robot.kd * (self._qd_target - qd)
+        sim = self.sim
+        q = sim.qpos[:, self._qpos_adr]
+        qd = sim.qvel[:, self._dof_adr]
+        pd_torque = self._kp * (self._q_target - q) + self._kd * (self._qd_target - qd)
         return Frame(
             qpos=sim.qpos,
             qvel=sim.qvel,
@@ -197,16 +217,14 @@ class CodesignVecEnv(VecEnv):
             actions=self._actions,
             prev_actions=self._prev_actions,
             pd_torque=pd_torque,
-            torque=np.clip(pd_torque, -sim.tau_max, sim.tau_max),
+            torque=torch.clamp(pd_torque, -sim.tau_max, sim.tau_max),
             tau_max=sim.tau_max,
             qd_max=sim.qd_max,
+            contact_force=sim.contact_force,
             dt=self.dt,
         )
 
     def _observations(self, frame: Frame) -> TensorDict:
-        groups = {name: self._tensor(value) for name, value in self.task.observations(frame).items()}
+        groups = {name: value.float() for name, value in self.task.observations(frame).items()}
         groups["design"] = self._design_obs
         return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
-
-    def _tensor(self, array: np.ndarray) -> torch.Tensor:
-        return torch.from_numpy(np.ascontiguousarray(array, dtype=np.float32)).to(self.device)

@@ -18,12 +18,11 @@ import numpy as np
 import torch
 
 from eacorl.codesign.run_store import RunStore
-from eacorl.config.loader import load_run_config
 from eacorl.config.schema import ConfigError
 from eacorl.design.design_map import design_map_for
 from eacorl.design.design_space import DesignSpace
 from eacorl.rl.ppo_trainer import PpoTrainer
-from eacorl.tasks import env_factory
+from eacorl.tasks import load_run_config, make_env
 
 _FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
@@ -43,10 +42,14 @@ class PlaySession:
         self.design = self.space.from_dict(best["design"]) if design is None else self.space.validate(design)
         # Playback runs on the CPU whatever the run trained on: one episode needs no GPU.
         cfg = dataclasses.replace(
-            cfg, device="cpu", env=dataclasses.replace(cfg.env, num_envs=cfg.cmaes.population_size)
+            cfg,
+            device="cpu",
+            # Playback draws C MuJoCo's state (mj_setState): the CPU backend, whatever the run trained on.
+            sim=dataclasses.replace(cfg.sim, backend="cpu"),
+            env=dataclasses.replace(cfg.env, num_envs=cfg.cmaes.population_size),
         )
         design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
-        self.env = env_factory(cfg.task)(cfg, design_map)
+        self.env = make_env(cfg, design_map)
         with contextlib.redirect_stdout(io.StringIO()):  # rsl_rl prints the networks on construction
             trainer = PpoTrainer(self.env, cfg.ppo, log_dir=None, device="cpu", seed=cfg.seed)
         policy = trainer.load(checkpoint / "best.pt")
@@ -54,7 +57,8 @@ class PlaySession:
         self.actor = trainer.inference_policy(policy)
         self.dt = float(self.env.dt)
         self.episode_steps = int(self.env.max_episode_length)
-        self.env.seed(cfg.seed if seed is None else seed)
+        self.seed = cfg.seed if seed is None else seed  # of the start states
+        self.env.seed(self.seed)
         self.env.set_designs(self.design[None])
         self.obs = self.env.reset()
         self.model = self.env.sim.models[int(self.env.design_index[0])]

@@ -12,10 +12,10 @@ import numpy as np
 
 from eacorl.codesign.run_store import RunStore
 from eacorl.codesign.sweep import FitnessGrid
-from eacorl.config.loader import load_run_config
 from eacorl.config.schema import ConfigError, RunCfg
 from eacorl.design.design_map import design_map_for
 from eacorl.design.design_space import DesignSpace
+from eacorl.tasks import load_run_config
 
 LABELS = {"ea-corl": "EA-CoRL", "pt-ft": "PT-FT", "fixed": "fixed (original design)"}
 COLORS = {"ea-corl": "tab:blue", "pt-ft": "tab:orange", "fixed": "tab:gray"}

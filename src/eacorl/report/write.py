@@ -63,6 +63,7 @@ def write_report(root: Path) -> Path:
         "",
     ]
     lines += ["## Fitness heat-maps", "", *_heatmaps(root, best, designs, figures, missing)]
+    lines += ["## Actuator demand", "", *_demand(root, best, figures, missing)]
     lines += ["## The best chin-up" if "chinup" in tasks else "## The best episode", ""]
     lines += _filmstrips(root, best, missing)
     return _finish(root, lines, missing)
@@ -127,6 +128,31 @@ def _heatmaps(
         path = heatmap_figure(method, grids, run.space, designs, figures / f"heatmaps_{method}.png")
         lines += [_image(root, path, f"fitness heat-maps of {LABELS[method]}"), ""]
     return lines or ["No heat-maps: no sweeps (see Missing).", ""]
+
+
+def _demand(root: Path, best: dict[str, Run], figures: Path, missing: list[str]) -> list[str]:
+    """Each method's best policy on the original design and on its best design (eacorl.report.demand)."""
+    # The rollouts import MuJoCo and torch: only once a run has a policy to roll out.
+    from eacorl.report.demand import DEFINITION, write_demand
+
+    lines = []
+    for method, run in best.items():
+        try:
+            files = write_demand(run.folder, figures, f"demand_{method}")
+        except ConfigError as err:
+            missing.append(f"no actuator demand of {LABELS[method]}'s best run: {err}")
+            continue
+        lines += [
+            f"{LABELS[method]}, best run (seed {run.seed}): its policy on {files.designs}; {files.episodes}.",
+            "",
+            _image(root, files.torque_speed, f"torque-speed points of {LABELS[method]}"),
+            "",
+            _image(root, files.timeline, f"limits over an episode of {LABELS[method]}"),
+            "",
+            files.table,
+            "",
+        ]
+    return [*lines, DEFINITION, ""] if lines else ["No actuator demand (see Missing).", ""]
 
 
 def _filmstrips(root: Path, best: dict[str, Run], missing: list[str]) -> list[str]:

@@ -30,6 +30,7 @@ from tensordict import TensorDict
 import eacorl
 from eacorl.codesign.trainer import Evaluation, Policy, TrainResult
 from eacorl.utils.atomic import atomic_write
+from eacorl.utils.checkpoint import CheckpointError
 
 MODEL_CLASS = "eacorl.rl.design_aware_model:DesignAwareMLPModel"
 ALGORITHM_CLASS = "eacorl.rl.cpu_update_ppo:CpuUpdatePPO"
@@ -86,13 +87,20 @@ class _EpisodeReturnLogger(Logger):
     """rsl_rl's Logger that also records, per iteration, the mean return of the episodes that ended in it.
 
     rsl_rl's own reward buffer only runs when a log dir is set and is a rolling window of 100 episodes,
-    so it is neither always there nor per iteration.
+    so it is neither always there nor per iteration. Only episodes that ran from a reset count: a training
+    run starts with every env reset and random initial episode lengths, so each env's first episode is cut
+    short by a random amount, and so is its return: counted, they drew a saw-tooth at every design change
+    that was logging, not the policy. An episode counts once more than one full episode length has passed
+    since the run started: by then every such first episode has ended, and an episode that ends then
+    started from a reset, whether it timed out or failed early.
     """
 
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
+    def __init__(self, *args: Any, max_episode_length: int, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
+        self.max_episode_length = max_episode_length
         self._return = torch.zeros(self.num_envs, device=self.device)
         self._ended: list[torch.Tensor] = []
+        self._steps = 0  # env steps since the run started
         self.iteration_rewards: list[float] = []
         self.print_every = 0
 
@@ -102,6 +110,7 @@ class _EpisodeReturnLogger(Logger):
         self.cur_reward_sum.zero_()
         self.cur_episode_length.zero_()
         self._ended.clear()
+        self._steps = 0
         self.iteration_rewards = []
 
     def process_env_step(
@@ -113,8 +122,10 @@ class _EpisodeReturnLogger(Logger):
     ) -> None:
         super().process_env_step(rewards, dones, extras, intrinsic_rewards)
         self._return += rewards
+        self._steps += 1
         ended = dones > 0
-        self._ended.append(self._return[ended])  # boolean indexing copies
+        if self._steps > self.max_episode_length:
+            self._ended.append(self._return[ended])  # boolean indexing copies
         self._return[ended] = 0.0
 
     def log(self, *args: Any, **kwargs: Any) -> None:
@@ -122,7 +133,7 @@ class _EpisodeReturnLogger(Logger):
         # `print_every` iterations instead (TensorBoard still gets everything).
         with contextlib.redirect_stdout(io.StringIO()):
             super().log(*args, **kwargs)
-        ended = torch.cat(self._ended)
+        ended = torch.cat(self._ended) if self._ended else self._return[:0]
         self.iteration_rewards.append(ended.mean().item() if ended.numel() else float("nan"))
         self._ended.clear()
         done = len(self.iteration_rewards)
@@ -131,7 +142,7 @@ class _EpisodeReturnLogger(Logger):
             steps_per_s = self.cfg["num_steps_per_env"] * self.num_envs / max(seconds, 1e-9)
             recent = np.array(self.iteration_rewards[-self.print_every :])
             ended = np.isfinite(recent)
-            returns = "no episode ended in these iterations"
+            returns = "no episode from a reset ended yet"
             if ended.any():
                 returns = f"mean episode return {recent[ended].mean():.3f}"
             print(
@@ -179,6 +190,7 @@ class PpoTrainer:
             gpu_world_size=runner.gpu_world_size,
             gpu_global_rank=runner.gpu_global_rank,
             device=device,
+            max_episode_length=int(torch.as_tensor(env.max_episode_length).max()),
         )
         runner.logger.print_every = print_every
         # rsl_rl stores the git state of the code with the logs; of rsl_rl itself by default, which is an
@@ -191,17 +203,26 @@ class PpoTrainer:
         self._logged_iterations = 0  # continues across train() calls so the TensorBoard curves are continuous
 
     def train(
-        self, policy: Policy | None, designs: np.ndarray, iterations: int, learning_rate: float, seed: int
+        self,
+        policy: Policy | None,
+        designs: np.ndarray,
+        iterations: int,
+        learning_rate: float,
+        seed: int,
+        *,
+        continue_schedule: bool = False,
     ) -> TrainResult:
         """Train `iterations` PPO iterations on `designs` from `policy` (None: fresh networks).
 
         From fresh networks the cfg's schedule applies, starting at `learning_rate`; from a snapshot
-        (adaptation) the learning rate stays fixed at `learning_rate`.
+        (adaptation) the learning rate stays fixed at `learning_rate`, unless `continue_schedule` (one
+        training run in chunks: the cfg's schedule goes on from `learning_rate`, e.g. the snapshot's own).
         """
         start = self._fresh if policy is None else policy
         self._restore(start)
         alg = self.runner.alg
-        alg.schedule = self._base_schedule if policy is None else "fixed"  # PPO.update reads it every update
+        # PPO.update reads the schedule at every update.
+        alg.schedule = self._base_schedule if policy is None or continue_schedule else "fixed"
         alg.learning_rate = learning_rate
         for group in alg.optimizer.param_groups:
             group["lr"] = learning_rate
@@ -298,11 +319,19 @@ class PpoTrainer:
             model = onnx.load(os.path.join(scratch, "policy.onnx"))
         atomic_write(path, lambda f: f.write(model.SerializeToString()))
 
+    @staticmethod
+    def learning_rate(policy: Policy) -> float:
+        """The learning rate a snapshot's optimiser was at (where an adaptive schedule had taken it)."""
+        return float(policy.state["optimizer_state_dict"]["param_groups"][0]["lr"])
+
     def save(self, policy: Policy, path: str) -> None:
         atomic_write(path, lambda f: torch.save(policy.state, f))
 
     def load(self, path: str) -> Policy:
-        return Policy(torch.load(path, map_location=self.device, weights_only=True))
+        try:
+            return Policy(torch.load(path, map_location=self.device, weights_only=True))
+        except Exception as err:  # torch raises RuntimeError, EOFError, UnpicklingError... for a damaged file
+            raise CheckpointError(path, f"{type(err).__name__}: {err}") from err
 
     def _snapshot(self, iteration: int) -> Policy:
         # Deep copy: PPO.save() returns live parameter and optimizer-state tensors.

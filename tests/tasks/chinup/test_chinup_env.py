@@ -54,8 +54,8 @@ def test_set_designs_expands_to_envs(chinup_env: Build) -> None:
 
 
 def test_pd_holds_home_for_one_second(chinup_env: Build) -> None:
-    env = chinup_env(num_envs=2, designs=2)
-    head0 = env.sim.site_pos[:, 0].copy()
+    env = chinup_env(num_envs=2, designs=2, init_joint_noise=0.0)  # the zero action's targets are home
+    head0 = env.sim.site_pos[:, 0].clone()
     for _ in range(50):
         _, _, dones, _ = env.step(torch.zeros(2, 34))
         assert not dones.any()

@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+import torch
 
 from eacorl.envs.task import Frame
 from eacorl.envs.vec_env import CodesignVecEnv
@@ -39,10 +40,12 @@ def test_home_frame_costs_nothing(home: tuple[ChinupTask, Frame]) -> None:
 
 def test_joint_regularisation_uses_the_mirror_sign(home: tuple[ChinupTask, Frame]) -> None:
     task, frame = home
-    q = frame.q.copy()
-    q[0, [_joint(task, "ALWristPitch"), _joint(task, "ARWristPitch")]] = [0.4, -0.4]  # mirror-symmetric
-    q[0, [_joint(task, "ALElbow"), _joint(task, "ARElbow")]] = [-1.0, -1.0]
-    q[1, [_joint(task, "ALWristPitch"), _joint(task, "ARWristPitch")]] = [0.4, 0.4]  # asymmetric
+    q = frame.q.clone()
+    q[0, [_joint(task, "ALWristPitch"), _joint(task, "ARWristPitch")]] = torch.tensor([0.4, -0.4]).to(
+        q
+    )  # mirror
+    q[0, [_joint(task, "ALElbow"), _joint(task, "ARElbow")]] = -1.0
+    q[1, [_joint(task, "ALWristPitch"), _joint(task, "ARWristPitch")]] = 0.4  # asymmetric
     reg = task.reward_terms(replace(frame, q=q))["joint_regularisation"]
     assert reg[0] == pytest.approx(0.0, abs=1e-12)
     assert reg[1] == pytest.approx(1.0 - np.exp(-(0.8**2)))
@@ -52,10 +55,10 @@ def test_joint_regularisation_uses_the_mirror_sign(home: tuple[ChinupTask, Frame
 def test_torque_limit_term_fires_on_the_pd_torque_before_clipping(home: tuple[ChinupTask, Frame]) -> None:
     task, frame = home
     elbow = _joint(task, "ALElbow")
-    pd = np.zeros_like(frame.pd_torque)
+    pd = torch.zeros_like(frame.pd_torque)
     pd[0, elbow] = 0.9 * frame.tau_max[0, elbow] + 0.5  # above the soft limit, below tau_max
     pd[1, elbow] = 3.0 * frame.tau_max[1, elbow]  # way above: the applied torque is clipped at tau_max
-    torque = np.clip(pd, -frame.tau_max, frame.tau_max)
+    torque = torch.clamp(pd, -frame.tau_max, frame.tau_max)
     terms = task.reward_terms(replace(frame, pd_torque=pd, torque=torque))
     np.testing.assert_allclose(terms["joint_torque_limit"], [0.5, 1.0])
     np.testing.assert_allclose(terms["torque"], [pd[0, elbow] ** 2, frame.tau_max[1, elbow] ** 2])
@@ -64,10 +67,10 @@ def test_torque_limit_term_fires_on_the_pd_torque_before_clipping(home: tuple[Ch
 def test_limit_and_smoothness_terms(home: tuple[ChinupTask, Frame]) -> None:
     task, frame = home
     knee = _joint(task, "LLKnee")
-    q, qd = frame.q.copy(), frame.qd.copy()
+    q, qd = frame.q.clone(), frame.qd.clone()
     q[0, knee] = -0.1  # 0.1 rad below the knee's lower limit 0
     qd[1, knee] = frame.qd_max[1, knee] + 0.3
-    actions = frame.actions.copy()
+    actions = frame.actions.clone()
     actions[1, 0] = 2.0
     terms = task.reward_terms(replace(frame, q=q, qd=qd, actions=actions))
     np.testing.assert_allclose(terms["joint_position_limit"], [0.1, 0.0], atol=1e-12)
@@ -80,13 +83,13 @@ def test_limit_and_smoothness_terms(home: tuple[ChinupTask, Frame]) -> None:
 
 def test_cylinder_base_and_orientation_terms(home: tuple[ChinupTask, Frame]) -> None:
     task, frame = home
-    sites = frame.site_pos.copy()
+    sites = frame.site_pos.clone()
     sites[1, 3, 1] += 0.3  # hands 0.93 m apart: outside (0.5, 0.8)
-    qpos = frame.qpos.copy()
+    qpos = frame.qpos.clone()
     qpos[1, 0] = task.bar[0] + 0.1  # base in front of the bar ...
     qpos[1, 2] = task.bar[2] + 0.1  # ... and above it
     tilt = np.pi / 6
-    qpos[1, 3:7] = [np.cos(tilt / 2), np.sin(tilt / 2), 0.0, 0.0]  # rolled by 30 degrees
+    qpos[1, 3:7] = torch.tensor([np.cos(tilt / 2), np.sin(tilt / 2), 0.0, 0.0])  # rolled by 30 degrees
     terms = task.reward_terms(replace(frame, site_pos=sites, qpos=qpos))
     np.testing.assert_allclose(terms["hollow_cylinder"], [0.0, 10.0])
     np.testing.assert_allclose(terms["base_position"], [0.0, 20.0])
@@ -96,7 +99,7 @@ def test_cylinder_base_and_orientation_terms(home: tuple[ChinupTask, Frame]) -> 
 
 def test_head_height_is_the_rise_above_home(home: tuple[ChinupTask, Frame]) -> None:
     task, frame = home
-    sites = frame.site_pos.copy()
+    sites = frame.site_pos.clone()
     sites[0, 0, 2] += 0.3  # head 0.3 m above its home height
     sites[1, 0, 2] -= 0.2  # head lower than at home: no reward, no penalty
     np.testing.assert_allclose(task.reward_terms(replace(frame, site_pos=sites))["head_height"], [0.3, 0.0])
@@ -105,12 +108,12 @@ def test_head_height_is_the_rise_above_home(home: tuple[ChinupTask, Frame]) -> N
 
 def test_terminations_and_success(home: tuple[ChinupTask, Frame]) -> None:
     task, frame = home
-    qpos = frame.qpos.copy()
+    qpos = frame.qpos.clone()
     qpos[0, 2] -= 0.5  # base far below its start
-    sites = frame.site_pos.copy()
+    sites = frame.site_pos.clone()
     sites[1, 4, 2] -= 0.3  # right hand off the bar
     np.testing.assert_array_equal(task.terminated(replace(frame, qpos=qpos, site_pos=sites)), [True, True])
-    up = frame.site_pos.copy()
+    up = frame.site_pos.clone()
     up[:, 0, 2] = task.bar[2] + 0.05  # head above the bar
     up[0, 1:3, 2] = 0.1  # env 0: both feet off the floor; env 1 still standing
     np.testing.assert_array_equal(task.success(replace(frame, site_pos=up)), [True, False])

@@ -5,22 +5,21 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from eacorl.config.loader import load_config
 from eacorl.design.design_map import design_map_for
-from eacorl.tasks import env_factory
+from eacorl.tasks import load_config, make_env
 
 
 def test_env_shapes_and_start():
     cfg = load_config("gearlift", "default", overrides=["env.num_envs=16", "env.num_threads=1"])
     design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
-    env = env_factory("gearlift")(cfg, design_map)
+    env = make_env(cfg, design_map)
     env.set_designs(np.array([[1.6, 2.9], [3.0, 1.0]]))
     obs = env.get_observations()
     assert env.num_actions == 8  # position and velocity action of each of the 4 design joints
     assert obs["policy"].shape == (16, 4 + 4 + 8)
     assert obs["privileged"].shape == (16, 4)
     torch.testing.assert_close(obs["design"][8], torch.tensor([3.0, 1.0]))
-    q = env.sim.qpos[:, env.robot.qpos_adr]
+    q = env.sim.qpos[:, env.robot.qpos_adr].numpy()
     assert np.all(np.abs(q) <= cfg.task_cfg.init_joint_noise)  # lifts hanging down, swings at 0
     assert env.max_episode_length == 75  # 1.5 s of 20 ms steps
     for _ in range(3):

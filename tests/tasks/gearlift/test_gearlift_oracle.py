@@ -7,8 +7,8 @@ import re
 import numpy as np
 import torch
 
-from eacorl.config.loader import load_config
 from eacorl.design.design_map import design_map_for
+from eacorl.tasks import load_config
 from eacorl.tasks.gearlift.env import make_env
 from eacorl.tasks.gearlift.oracle import scripted_returns
 

@@ -6,10 +6,11 @@ import math
 
 import numpy as np
 import pytest
+import torch
 
-from eacorl.config.loader import load_config
 from eacorl.config.schema import ConfigError
 from eacorl.design.design_map import design_map_for
+from eacorl.tasks import load_config
 from eacorl.tasks.gearlift.config import GearliftCfg
 from eacorl.tasks.gearlift.env import make_task
 from eacorl.tasks.gearlift.task import joint_reward_terms
@@ -17,25 +18,25 @@ from eacorl.tasks.gearlift.task import joint_reward_terms
 
 def test_stops_are_the_targets_and_home_lies_past_them():
     cfg = load_config("gearlift", "default")
-    robot, task = make_task(cfg, design_map_for(cfg.design.robot, None, "physical"))
+    robot, _, task = make_task(cfg, design_map_for(cfg.design.robot, None, "physical"))
     assert robot.space.joints == ("left_lift", "left_swing", "right_lift", "right_swing")
-    np.testing.assert_allclose(task.stops, [math.pi / 2, 3.0, math.pi / 2, 3.0], atol=1e-6)
+    np.testing.assert_allclose(task.stops.numpy(), [math.pi / 2, 3.0, math.pi / 2, 3.0], atol=1e-6)
     # The zero action's position target is past every stop by enough to saturate the largest drive.
     np.testing.assert_allclose(robot.home_q, robot.q_range[:, 1])
-    assert np.all(robot.kp * (robot.home_q - task.stops) > 4.0 * robot.torque + robot.kd * 30.0)
+    assert np.all(robot.kp * (robot.home_q - task.stops.numpy()) > 4.0 * robot.torque + robot.kd * 30.0)
 
 
 def test_reward_is_best_at_the_stop():
     cfg = GearliftCfg()
-    stops = np.array([math.pi / 2, 3.0])
-    q = np.array([stops, stops - 0.1, [0.0, 0.0]])
-    terms = joint_reward_terms(cfg, q, stops)
+    stops = torch.tensor([math.pi / 2, 3.0], dtype=torch.float64)
+    q = torch.stack([stops, stops - 0.1, torch.zeros(2, dtype=torch.float64)])
+    terms = {name: term.numpy() for name, term in joint_reward_terms(cfg, q, stops).items()}
     weights = {"target": cfg.rewards.target, "error": cfg.rewards.error}
     reward = sum(weights[name] * term.sum(axis=1) for name, term in terms.items())
     assert np.all(np.diff(reward) < 0)  # the farther below the stop, the lower
     np.testing.assert_allclose(terms["target"][0], 1.0)
     np.testing.assert_allclose(terms["error"][0], 0.0, atol=1e-12)
-    np.testing.assert_allclose(terms["error"][2], stops)
+    np.testing.assert_allclose(terms["error"][2], stops.numpy())
     assert cfg.rewards.target < 0.1 * abs(cfg.rewards.error)  # a tiny bonus: the error integral ranks
 
 

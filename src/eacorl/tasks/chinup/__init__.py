@@ -1,0 +1,15 @@
+"""The RH5 chin-up (SPEC.md section 4); registered as task 'chinup' (entry point group eacorl.tasks)."""
+
+from importlib import resources
+
+from eacorl.tasks.chinup.config import ChinupCfg
+from eacorl.tasks.registry import TaskDef
+
+TASK = TaskDef(
+    name="chinup",
+    config=ChinupCfg,
+    env="eacorl.tasks.chinup.env:make_env",
+    robot="rh5",
+    presets=resources.files("eacorl.config") / "presets" / "chinup",
+    default_preset="quick",
+)

@@ -17,6 +17,10 @@ class ChinupRewardWeights:
     # term's exp(-d^2) pays only ~12 % more with the head at the bar than 0.23 m under it; this slope leads
     # to the swing that takes the head over the bar (README, "Where the chin-up stands").
     head_height: float = 0.0
+    # Not in the original (which does not say): the load that the bar puts on any part of the robot other
+    # than its hands, as a multiple of the robot's weight (capped at 5). A robot that rests its head on the
+    # bar or clamps the bar between hands and head pays for it (README, "A chin-up that is a chin-up").
+    body_bar_load: float = -10.0
     hollow_cylinder: float = -2.0
     base_position: float = -2.0
     joint_regularisation: float = -5.0
@@ -49,6 +53,13 @@ class ChinupCfg:
     fall_height: float = 0.3  # m: terminate when the base drops this far below its start height
     hand_off_bar: float = 0.1  # m: terminate when a grip site is this far from the bar axis
     feet_off_floor: float = 0.02  # m: a foot has left the floor when its sole site is this high
+    # The hands lift the robot: while the bar bears on any other part of it with more than this fraction of
+    # the robot's weight (mean force over the policy step), the step is no success and the chin-up and
+    # head-height terms pay nothing.
+    max_body_bar_load: float = 0.05
+    bar_geom: str = "bar"
+    robot_root_body: str = "pelvis"  # the robot's subtree: every contact of the bar with the robot
+    hand_bodies: tuple[str, ...] = ("hand_l", "hand_r")  # their subtrees may bear on the bar (ring model)
     # Left/right joint pairs and mirror sign s: a mirror-symmetric posture has q_left = s * q_right.
     mirror_pairs: tuple[tuple[str, str, float], ...] = (
         ("LLHip3", "LRHip3", 1.0),
@@ -79,6 +90,11 @@ class ChinupCfg:
             require(getattr(self, name) > 0, name, f"must be positive, got {getattr(self, name)}")
         require(
             self.feet_off_floor >= 0, "feet_off_floor", f"must be non-negative, got {self.feet_off_floor}"
+        )
+        require(
+            0 <= self.max_body_bar_load < 1,
+            "max_body_bar_load",
+            f"is a fraction of the robot's weight, must lie in [0, 1), got {self.max_body_bar_load}",
         )
         for pair in self.mirror_pairs:
             require(

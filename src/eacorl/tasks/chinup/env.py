@@ -1,14 +1,14 @@
-"""The chin-up environment factory named by the task registry (eacorl.tasks.TASKS)."""
+"""The chin-up environment factory, named by the task definition (eacorl.tasks.chinup.TASK)."""
 
 from __future__ import annotations
 
 from eacorl.config.schema import RunCfg
 from eacorl.design.design_map import DesignMap
-from eacorl.envs.batched_sim import BatchedSim
+from eacorl.envs.backends import make_simulator
 from eacorl.envs.robot import Robot
 from eacorl.envs.vec_env import CodesignVecEnv
 from eacorl.tasks.chinup.config import ChinupCfg
-from eacorl.tasks.chinup.task import SITES, ChinupTask
+from eacorl.tasks.chinup.task import SITES, ChinupTask, bar_contact_sensors
 
 # grip "constraint" runs the design map's own model (RH5: chinup_grip.xml); "ring" the collision-ring model
 # shipped beside it, the original's hollow cylinders, for comparison.
@@ -20,7 +20,9 @@ def make_env(cfg: RunCfg, design_map: DesignMap) -> CodesignVecEnv:
     model_path = design_map.model_path
     if task_cfg.grip == "ring":
         model_path = model_path.with_name(RING_MODEL)
-    robot = Robot(design_map, model_path, sites=SITES)
-    sim = BatchedSim(robot, cfg.env.num_envs, cfg.env.decimation, cfg.env.num_threads)
-    task = ChinupTask(task_cfg, robot, dt=robot.timestep * cfg.env.decimation)
-    return CodesignVecEnv(sim, task, cfg.env, device=cfg.device, seed=cfg.seed, cfg=cfg)
+    robot = Robot(design_map, model_path, sites=SITES, contact_sensors=bar_contact_sensors(task_cfg))
+    sim = make_simulator(cfg, robot)
+    task = ChinupTask(
+        task_cfg, robot, dt=robot.timestep * cfg.env.decimation, device=sim.device, dtype=sim.dtype
+    )
+    return CodesignVecEnv(sim, task, cfg.env, seed=cfg.seed, cfg=cfg)

@@ -21,10 +21,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import torch
 
 from eacorl.config.schema import RunCfg
 from eacorl.design.design_map import design_map_for
-from eacorl.envs.batched_sim import BatchedSim
 from eacorl.tasks.gearlift.env import make_task
 from eacorl.tasks.gearlift.task import joint_reward_terms
 
@@ -67,16 +67,16 @@ def oracle_optimum(cfg: RunCfg, resolution: int = 141) -> OracleResult:
 def scripted_returns(cfg: RunCfg, designs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Per-joint episode return and final |q - q_stop| of the full push, [n_designs, J] each."""
     design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
-    robot, task = make_task(cfg, design_map)
     n = len(designs)
-    sim = BatchedSim(robot, n, cfg.env.decimation, cfg.env.num_threads)
+    robot, sim, task = make_task(cfg, design_map, num_envs=n)
     sim.set_designs(designs)
-    sim.set_state(np.arange(n), *task.start_state(n))
-    control = robot.control(np.tile(robot.q_range[:, 1], (n, 1)), sim.qd_max)
-    total = np.zeros((n, len(robot.qpos_adr)))
+    sim.set_state(torch.arange(n), *task.start_state(n))
+    control = torch.as_tensor(robot.control(np.tile(robot.q_range[:, 1], (n, 1)), sim.qd_max.numpy()))
+    qpos_adr = torch.as_tensor(robot.qpos_adr)
+    total = torch.zeros((n, len(robot.qpos_adr)), dtype=sim.dtype)
     steps = math.ceil(cfg.env.episode_length_s / (robot.timestep * cfg.env.decimation) - 1e-9)  # as the env
     for _ in range(steps):
         sim.step(control)
-        terms = joint_reward_terms(task.cfg, sim.qpos[:, robot.qpos_adr], task.stops)
+        terms = joint_reward_terms(task.cfg, sim.qpos[:, qpos_adr], task.stops)
         total += sum(task.reward_weights[name] * terms[name] for name in task.reward_weights)
-    return total, np.abs(sim.qpos[:, robot.qpos_adr] - task.stops)
+    return total.numpy(), (sim.qpos[:, qpos_adr] - task.stops).abs().numpy()

@@ -1,4 +1,4 @@
-"""The gear-lift task as pure functions of a batched Frame (eacorl.envs.task.Task).
+"""The gear-lift task as pure torch functions of a batched Frame (eacorl.envs.task.Task).
 
 Each group's lift arm starts hanging down and its swing link at q = 0 (small noise, at rest); every design
 joint must reach its hard stop (gearlift.xml: the upper limit of the tendon '<joint>_stop') as fast as
@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import asdict
 
 import numpy as np
+import torch
 
 from eacorl.envs.robot import Robot
 from eacorl.envs.task import Frame
@@ -29,68 +30,82 @@ def stop_angles(robot: Robot) -> np.ndarray:
     return np.array([model.tendon_range[model.tendon(f"{joint}_stop").id, 1] for joint in robot.space.joints])
 
 
-def joint_reward_terms(cfg: GearliftCfg, q: np.ndarray, stops: np.ndarray) -> dict[str, np.ndarray]:
+def joint_reward_terms(cfg: GearliftCfg, q: torch.Tensor, stops: torch.Tensor) -> dict[str, torch.Tensor]:
     """Unweighted reward terms of each design joint, [N, J] each; the task's terms are their sums.
 
     The oracle scores its scripted controller with this same function, one joint at a time.
     """
-    error = np.abs(q - stops)
-    return {"target": np.exp(-((error / cfg.tracking_sigma) ** 2)), "error": error}
+    error = (q - stops).abs()
+    return {"target": torch.exp(-((error / cfg.tracking_sigma) ** 2)), "error": error}
 
 
 class GearliftTask:
     sites = SITES
+    contact_sensors = ()
     penalty_terms = ()  # both terms measure the task itself
 
-    def __init__(self, cfg: GearliftCfg, robot: Robot, dt: float) -> None:
+    def __init__(
+        self,
+        cfg: GearliftCfg,
+        robot: Robot,
+        dt: float,
+        device: torch.device | str = "cpu",
+        dtype: torch.dtype = torch.float64,
+    ) -> None:
         self.cfg = cfg
         self.robot = robot
-        self.stops = stop_angles(robot)
+        self.stops = torch.as_tensor(stop_angles(robot), dtype=dtype, device=device)
         self.reward_weights = {name: w * dt for name, w in asdict(cfg.rewards).items()}
         self.action_scale = cfg.action_scale
         self.velocity_scale = cfg.velocity_scale
         self.clip_actions = cfg.clip_actions
         model = robot.model
         # The lift arms hang from the world body, so their pos is their shoulder's world position.
-        self.shoulder_z = model.body_pos[model.site_bodyid[robot.site_ids], 2].copy()
+        self.shoulder_z = torch.as_tensor(
+            model.body_pos[model.site_bodyid[robot.site_ids], 2], dtype=dtype, device=device
+        )
+        start = model.qpos0.copy()
+        start[robot.qpos_adr] = 0.0
+        self._start_qpos = torch.as_tensor(start, dtype=dtype, device=device)
+        self._qpos_adr = torch.as_tensor(robot.qpos_adr, device=device)
 
-    def start_state(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+    def start_state(self, n: int) -> tuple[torch.Tensor, torch.Tensor]:
         """The noise-free start: lifts hanging straight down, swings at q = 0, at rest."""
-        robot = self.robot
-        qpos = np.tile(robot.model.qpos0, (n, 1))
-        qpos[:, robot.qpos_adr] = 0.0
-        return qpos, np.zeros((n, robot.model.nv))
+        qpos = self._start_qpos.repeat(n, 1)
+        return qpos, torch.zeros((n, self.robot.model.nv), dtype=qpos.dtype, device=qpos.device)
 
-    def reset_state(self, rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
+    def reset_state(self, generator: torch.Generator, n: int) -> tuple[torch.Tensor, torch.Tensor]:
         qpos, qvel = self.start_state(n)
-        noise = self.cfg.init_joint_noise
-        qpos[:, self.robot.qpos_adr] += rng.uniform(-noise, noise, (n, len(self.robot.qpos_adr)))
+        noise = torch.rand(
+            (n, len(self._qpos_adr)), generator=generator, dtype=qpos.dtype, device=qpos.device
+        )
+        qpos[:, self._qpos_adr] += (2.0 * noise - 1.0) * self.cfg.init_joint_noise
         return qpos, qvel
 
-    def observations(self, frame: Frame) -> dict[str, np.ndarray]:
+    def observations(self, frame: Frame) -> dict[str, torch.Tensor]:
         # q - q_home would only repeat q - q_stop shifted by a constant, so it is left out.
-        policy = np.concatenate(
+        policy = torch.cat(
             [
                 frame.q - self.stops,
                 frame.qd,
                 frame.actions,  # the previous action of the policy's next decision
             ],
-            axis=1,
+            dim=1,
         )
         # How hard each drive works against its limit: tells the critic when a design is torque-bound.
         return {"policy": policy, "privileged": frame.torque / frame.tau_max}
 
-    def reward_terms(self, frame: Frame) -> dict[str, np.ndarray]:
+    def reward_terms(self, frame: Frame) -> dict[str, torch.Tensor]:
         terms = joint_reward_terms(self.cfg, frame.q, self.stops)
-        return {name: term.sum(axis=1) for name, term in terms.items()}
+        return {name: term.sum(dim=1) for name, term in terms.items()}
 
-    def terminated(self, frame: Frame) -> np.ndarray:
-        return np.zeros(len(frame.q), dtype=bool)
+    def terminated(self, frame: Frame) -> torch.Tensor:
+        return torch.zeros(len(frame.q), dtype=torch.bool, device=frame.q.device)
 
-    def success(self, frame: Frame) -> np.ndarray:
-        at_stop = np.abs(frame.q - self.stops) < self.cfg.success_angle
-        return np.all(at_stop & (np.abs(frame.qd) < self.cfg.success_speed), axis=1)
+    def success(self, frame: Frame) -> torch.Tensor:
+        at_stop = (frame.q - self.stops).abs() < self.cfg.success_angle
+        return (at_stop & (frame.qd.abs() < self.cfg.success_speed)).all(dim=1)
 
-    def episode_metrics(self, frame: Frame) -> dict[str, np.ndarray]:
+    def episode_metrics(self, frame: Frame) -> dict[str, torch.Tensor]:
         # Height of the lower payload above its shoulder: its episode maximum is 0 m once both got level.
-        return {"lowest_payload_height": np.min(frame.site_pos[:, :, 2] - self.shoulder_z, axis=1)}
+        return {"lowest_payload_height": (frame.site_pos[:, :, 2] - self.shoulder_z).amin(dim=1)}

@@ -5,7 +5,6 @@
 # (a cliff below the lift's stall threshold, a linear rise above it), so that small imperfections of the
 # policy cannot move the argmin far. A small policy, a short base training and brief adaptations suffice.
 design:
-  robot: gearlift
   bounds: [0.5, 4.0]
   actuator_model: physical   # the no-load speed qdot0 / d (back-EMF) is what slows high factors
 cmaes:

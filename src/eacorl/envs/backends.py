@@ -1,0 +1,110 @@
+"""Physics backends by name, as `sim.backend` selects them; make_simulator builds a run's.
+
+- `cpu`: BatchedSim, C MuJoCo's threaded rollout (float64, CPU tensors; the policy may still run on CUDA).
+- `warp`: WarpSim, MuJoCo Warp on the run's device: CUDA, or Warp's CPU device (`device: cpu`, for tests).
+- `auto`: the first backend of AUTO_ORDER that can run on the run's device: warp where the device is CUDA
+  and Warp sees a GPU, else cpu.
+
+A backend is an object in a registry (register_backend), so another package can add one. Each imports
+its simulator only when it builds one: a CPU install never imports Warp.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from eacorl.config.schema import ConfigError
+
+if TYPE_CHECKING:
+    from eacorl.config.schema import RunCfg
+    from eacorl.envs.robot import Robot
+    from eacorl.envs.simulator import Simulator
+
+AUTO = "auto"
+
+
+@dataclass(frozen=True)
+class Backend:
+    name: str
+    description: str  # one line: what simulates, and where
+    build: Callable[[RunCfg, Robot, int], Simulator]  # (config, robot, number of environments)
+    runs_on: Callable[[str], bool]  # whether it can run on a run's device ('cpu', 'cuda:0'); auto asks
+
+
+_BACKENDS: dict[str, Backend] = {}
+
+
+def register_backend(backend: Backend) -> Backend:
+    if backend.name == AUTO or backend.name in _BACKENDS:
+        raise ConfigError(f"sim.backend: a backend named '{backend.name}' is already registered")
+    _BACKENDS[backend.name] = backend
+    return backend
+
+
+def backend_names() -> list[str]:
+    return list(_BACKENDS)
+
+
+def resolve_backend(cfg: RunCfg) -> Backend:
+    """The backend a run simulates on: sim.backend, with auto resolved for the run's device."""
+    if cfg.sim.backend != AUTO:
+        return _BACKENDS[cfg.sim.backend]
+    return next(_BACKENDS[name] for name in AUTO_ORDER if _BACKENDS[name].runs_on(cfg.device))
+
+
+def make_simulator(cfg: RunCfg, robot: Robot, num_envs: int | None = None) -> Simulator:
+    """The run's simulator of `robot` with cfg.env.num_envs environments (or num_envs)."""
+    return resolve_backend(cfg).build(cfg, robot, num_envs or cfg.env.num_envs)
+
+
+def _build_cpu(cfg: RunCfg, robot: Robot, num_envs: int) -> Simulator:
+    from eacorl.envs.batched_sim import BatchedSim
+
+    return BatchedSim(robot, num_envs, cfg.env.decimation, cfg.env.num_threads)
+
+
+def warp_installed() -> bool:
+    return all(importlib.util.find_spec(name) is not None for name in ("warp", "mujoco_warp"))
+
+
+def warp_cuda_available() -> bool:
+    """Warp is installed and sees a CUDA device (imports Warp, which initialises it: about a second)."""
+    if not warp_installed():
+        return False
+    import warp as wp
+
+    return wp.is_cuda_available()
+
+
+def _build_warp(cfg: RunCfg, robot: Robot, num_envs: int) -> Simulator:
+    if not warp_installed():
+        raise ConfigError(
+            "sim.backend: warp needs MuJoCo Warp, which is not installed: pip install -e '.[gpu]' "
+            "(mujoco-warp, warp-lang)"
+        )
+    if cfg.device != "cpu" and not warp_cuda_available():
+        raise ConfigError(f"sim.backend: warp on device '{cfg.device}', but Warp sees no CUDA device")
+    from eacorl.envs.warp_sim import WarpSim
+
+    return WarpSim(
+        robot, num_envs, cfg.env.decimation, cfg.device, nconmax=cfg.sim.nconmax, njmax=cfg.sim.njmax
+    )
+
+
+register_backend(
+    Backend("cpu", "C MuJoCo, threaded rollout on the CPU", _build_cpu, runs_on=lambda device: True)
+)
+register_backend(
+    Backend(
+        "warp",
+        "MuJoCo Warp, all environments on the run's device",
+        _build_warp,
+        # On a CPU device auto keeps C MuJoCo: Warp's CPU device is for tests, far slower.
+        runs_on=lambda device: device.startswith("cuda") and warp_cuda_available(),
+    )
+)
+# What auto tries, in order; the last runs anywhere.
+AUTO_ORDER = ("warp", "cpu")

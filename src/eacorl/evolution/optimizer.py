@@ -1,0 +1,178 @@
+"""The outer loop's seam: an optimizer asks points of the normalised design space [0, 1]^G and is told their
+fitness (lower is better); `DesignSearch` drives one for the loops.
+
+An `Optimizer` only proposes and learns. `DesignSearch` adds what every one needs: designs in factor units,
+checks of the ask/tell protocol, the generation counter, the best design and the whole history, and the
+state of a completed generation saved as data (optimizer.json, and files the optimizer's own library
+writes), so that a resumed run asks exactly the designs an uninterrupted one would.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from eacorl.evolution.registry import optimizer_class
+from eacorl.utils.atomic import atomic_write_bytes, atomic_write_json
+from eacorl.utils.checkpoint import CheckpointError, CheckpointFormatError, read_bytes, read_json
+
+if TYPE_CHECKING:
+    from eacorl.config.schema import CmaesCfg
+    from eacorl.design.design_space import DesignSpace
+
+STATE_FILE = "optimizer.json"
+# Points may leave [0, 1] by float round-off (clipped); anything further breaks the optimizer contract.
+_BOUND_TOLERANCE = 1e-9
+
+
+@dataclass
+class OptimizerState:
+    """An optimizer's state as data: JSON values, and named files its own library writes (bytes)."""
+
+    data: dict[str, Any]
+    files: dict[str, bytes] = field(default_factory=dict)
+
+
+class Optimizer(ABC):
+    """An outer-loop optimizer over [0, 1]^G, minimising; register it with `register_optimizer`.
+
+    It is built as `cls(dim, cfg, seed)` and proposes `cfg.population_size` points per `ask`. Its proposals
+    must be a function of its constructor's arguments and of what it was told (randomness from its own
+    generator, seeded from `seed`), so that a run repeats from its config, and a resumed run from `state()`.
+    `state` and `restore` are called between a `tell` and the next `ask` only.
+    """
+
+    def __init__(self, dim: int, cfg: CmaesCfg, seed: int) -> None:
+        self.dim = dim
+        self.cfg = cfg
+        self.seed = seed
+
+    @abstractmethod
+    def ask(self) -> np.ndarray:
+        """The next generation's points, [cfg.population_size, dim] in [0, 1]."""
+
+    @abstractmethod
+    def tell(self, x: np.ndarray, fitness: np.ndarray) -> None:
+        """The fitness [N_pop] (finite, lower is better) of the points the last `ask` returned."""
+
+    @abstractmethod
+    def state(self) -> OptimizerState: ...
+
+    @abstractmethod
+    def restore(self, state: OptimizerState) -> None:
+        """Continue from `state()` of an optimizer built with the same arguments."""
+
+
+@dataclass(frozen=True)
+class EvaluatedDesign:
+    generation: int
+    design: np.ndarray  # factors [G]
+    fitness: float
+
+
+class DesignSearch:
+    """The optimizer named `optimizer` over `space`, in factor units, with the loops' bookkeeping."""
+
+    def __init__(self, space: DesignSpace, cfg: CmaesCfg, seed: int, optimizer: str = "cmaes") -> None:
+        self.space = space
+        self.cfg = cfg
+        self.name = optimizer
+        self.optimizer = optimizer_class(optimizer)(space.dim, cfg, seed)
+        self.generation = 0
+        self.best: EvaluatedDesign | None = None
+        self.history: list[EvaluatedDesign] = []
+        self._asked: np.ndarray | None = None
+
+    @property
+    def best_fitness(self) -> float:
+        return self.best.fitness if self.best else math.inf
+
+    def ask(self) -> np.ndarray:
+        """The next generation's N_pop designs, [N_pop, G] in factor units."""
+        if self._asked is not None:
+            raise RuntimeError("ask() called twice without tell(): a generation's designs are still pending")
+        x = np.asarray(self.optimizer.ask(), dtype=float)
+        expected = (self.cfg.population_size, self.space.dim)
+        if x.shape != expected or not np.all((x >= -_BOUND_TOLERANCE) & (x <= 1 + _BOUND_TOLERANCE)):
+            raise ValueError(
+                f"optimizer '{self.name}' asked points of shape {x.shape} (need {expected}) or outside [0, 1]"
+            )
+        self._asked = x
+        return self._to_designs(x)
+
+    def tell(self, designs: np.ndarray, fitness: np.ndarray) -> None:
+        """Report the fitness (lower is better) of the designs returned by the last ask()."""
+        if self._asked is None:
+            raise RuntimeError("tell() without a pending ask()")
+        fitness = np.asarray(fitness, dtype=float)
+        if not np.allclose(designs, self._to_designs(self._asked)):
+            raise ValueError("tell() got designs that differ from the ones the last ask() returned")
+        if fitness.shape != (len(self._asked),) or not np.all(np.isfinite(fitness)):
+            raise ValueError(f"need one finite fitness per design ({len(self._asked)}), got {fitness}")
+        self.optimizer.tell(self._asked, fitness)
+        self._asked = None
+        self.generation += 1
+        for design, value in zip(designs, fitness, strict=True):
+            entry = EvaluatedDesign(self.generation, np.array(design), float(value))
+            self.history.append(entry)
+            if value < self.best_fitness:
+                self.best = entry
+
+    def _to_designs(self, x: np.ndarray) -> np.ndarray:
+        # The optimizers keep their points feasible; the clip only removes float round-off at the edges.
+        return self.space.from_normalised(np.clip(x, 0.0, 1.0))
+
+    def save(self, directory: Path) -> None:
+        """Write optimizer.json and the optimizer's own files (optimizer.<name>) into `directory`."""
+        if self._asked is not None:
+            raise RuntimeError("save() between ask() and tell(): only completed generations are saved")
+        state = self.optimizer.state()
+        for name, data in state.files.items():
+            atomic_write_bytes(directory / f"optimizer.{name}", data)
+        atomic_write_json(
+            directory / STATE_FILE,
+            {
+                "optimizer": self.name,
+                "generation": self.generation,
+                "history": [_entry_json(e) for e in self.history],
+                "best": None if self.best is None else _entry_json(self.best),
+                "files": sorted(state.files),
+                "state": state.data,
+            },
+        )
+
+    def load(self, directory: Path) -> None:
+        """Continue from what `save` wrote (into a fresh search built with the run's arguments)."""
+        path = directory / STATE_FILE
+        saved = read_json(path)
+        try:
+            name, data, files = saved["optimizer"], saved["state"], saved["files"]
+            generation, history, best = saved["generation"], saved["history"], saved["best"]
+        except (KeyError, TypeError) as err:
+            raise CheckpointError(path, f"not an optimizer state (no {err})") from err
+        if name != self.name:
+            raise CheckpointFormatError(
+                f"checkpoint '{directory}' holds the state of optimizer '{name}', and the run's config "
+                f"selects '{self.name}' (codesign.optimizer)"
+            )
+        state = OptimizerState(data, {n: read_bytes(directory / f"optimizer.{n}") for n in files})
+        try:
+            self.optimizer.restore(state)
+        except Exception as err:  # whatever the optimizer's library raises for a state it cannot take
+            raise CheckpointError(path, f"optimizer '{name}' cannot restore it: {err}") from err
+        self.generation = generation
+        self.history = [_entry(e) for e in history]
+        self.best = None if best is None else _entry(best)
+
+
+def _entry_json(entry: EvaluatedDesign) -> dict[str, Any]:
+    return {"generation": entry.generation, "design": entry.design.tolist(), "fitness": entry.fitness}
+
+
+def _entry(data: dict[str, Any]) -> EvaluatedDesign:
+    return EvaluatedDesign(data["generation"], np.array(data["design"], dtype=float), data["fitness"])
