@@ -25,13 +25,13 @@ def _plan(out: Path, methods: list[str], seeds: int, overrides: list[str] = TINY
 def resume_calls(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     """The folders `eacorl resume`'s code path ran on (every run, started or continued, goes there)."""
     calls: list[str] = []
-    real = jobs.commands.resume
+    real = jobs.resume
 
-    def spy(args):
-        calls.append(args.run)
-        return real(args)
+    def spy(run):
+        calls.append(str(run))
+        return real(run)
 
-    monkeypatch.setattr(jobs.commands, "resume", spy)
+    monkeypatch.setattr(jobs, "resume", spy)
     return calls
 
 
@@ -73,7 +73,7 @@ def test_compare_continues_only_unfinished_runs(
     # Everything is there: a third call starts nothing and sweeps nothing.
     resume_calls.clear()
     swept: list[str] = []
-    monkeypatch.setattr(jobs.commands, "sweep", lambda args: swept.append(args.run) or 0)
+    monkeypatch.setattr(jobs, "sweep", lambda run, grid, resolution: swept.append(str(run)))
     again = run_compare(specs, out, sweep_resolution=2, filmstrips=False)
     assert set(again.statuses.values()) == {"done"}
     assert resume_calls == [] and swept == []
@@ -97,7 +97,8 @@ def test_resources_declared_to_ray() -> None:
     threads = ["env.num_threads=3", "ppo.torch_threads=1", "ppo.update_torch_threads=2"]
     spec = _plan(Path("unused"), ["ea-corl"], 1, [*TINY, *threads, "device=cuda"])[0]
     job = jobs.run_job(spec)
-    assert (job.threads, job.num_gpus) == (3, 1.0)
+    assert (job.threads, job.num_gpus) == (3, 1.0)  # one GPU per run by default
+    assert jobs.run_job(spec, gpus_per_run=0.25).num_gpus == 0.25
     assert jobs.ray_num_cpus(job.threads, largest_node_cpus=16.0) == 3.0
     assert jobs.ray_num_cpus(job.threads, largest_node_cpus=2.0) == 2.0
     all_cores_update = ["env.num_threads=1", "ppo.update_torch_threads=0"]

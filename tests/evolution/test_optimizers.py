@@ -21,6 +21,7 @@ from eacorl.evolution import (
     register_optimizer,
     registry,
 )
+from eacorl.tasks import load_config
 
 BUILTIN = ["cmaes", "optuna-tpe"]
 
@@ -75,7 +76,7 @@ def test_builtin_optimizers_are_registered_and_cmaes_is_the_default():
 
 def test_an_unknown_optimizer_is_a_config_error_naming_the_field_and_the_registered_ones():
     with pytest.raises(ConfigError, match=r"optimizer: 'nelder-mead' is not a registered.*cmaes, optuna-tpe"):
-        CodesignCfg(optimizer="nelder-mead")
+        load_config("gearlift", overrides=["codesign.optimizer=nelder-mead"])
 
 
 def test_a_users_optimizer_registers_by_name_and_is_driven_like_the_builtins(own_registry, tmp_path):

@@ -13,9 +13,9 @@ from onnx.reference import ReferenceEvaluator
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
-from eacorl.codesign.trainer import Policy
 from eacorl.config.schema import PpoCfg
 from eacorl.rl.ppo_trainer import PpoTrainer, runner_cfg
+from eacorl.rl.types import Policy
 
 
 class GearedReachEnv(VecEnv):

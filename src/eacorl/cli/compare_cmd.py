@@ -32,6 +32,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "address; DIR must be on a file system all nodes share",
     )
     p.add_argument(
+        "--gpus-per-run",
+        type=float,
+        default=1.0,
+        help="GPUs each run declares to Ray when it trains on cuda (default: 1; 0.5 packs two on a GPU)",
+    )
+    p.add_argument(
         "--sweep-resolution",
         type=int,
         default=5,
@@ -47,6 +53,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def compare(args: argparse.Namespace) -> int:
     from eacorl.compare.pipeline import run_compare
     from eacorl.compare.plan import plan_runs
+    from eacorl.config.schema import ConfigError
     from eacorl.tasks import resolve_task
 
     # Absolute, because Ray workers do not run in this directory.
@@ -54,5 +61,14 @@ def compare(args: argparse.Namespace) -> int:
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
     preset = args.preset or resolve_task(args.task).default_preset
     specs = plan_runs(args.task, methods, args.seeds, preset, out, list(args.overrides), args.config_file)
-    run_compare(specs, out, args.ray, args.sweep_resolution, filmstrips=not args.no_filmstrip)
+    if args.gpus_per_run <= 0:
+        raise ConfigError(f"--gpus-per-run: must be positive, got {args.gpus_per_run}")
+    run_compare(
+        specs,
+        out,
+        args.ray,
+        args.sweep_resolution,
+        filmstrips=not args.no_filmstrip,
+        gpus_per_run=args.gpus_per_run,
+    )
     return 0

@@ -61,8 +61,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--method",
         default=None,
-        choices=["ea-corl", "pt-ft", "fixed"],
-        help="co-design method (config: codesign.method)",
+        help="co-design method: ea-corl, pt-ft, fixed, or one a package registers (config: codesign.method)",
     )
     p.add_argument("--out", default=None, help="run folder (default: runs/<task>_<method>_s<seed>_<time>)")
     p.set_defaults(func=commands.codesign)
@@ -81,8 +80,15 @@ def build_parser() -> argparse.ArgumentParser:
         description="Evaluate RUN's best policy over a grid of two design groups (the others at "
         "the best design), or with --oracle compute a validation task's known optimum.",
     )
-    p.add_argument("run", nargs="?", help="run folder (not with --oracle)")
-    p.add_argument("--grid", default="all", help="groups to vary: 'a,b', several 'a,b;c,d', or 'all' pairs")
+    p.add_argument(
+        "items",
+        nargs="*",
+        metavar="RUN | section.field=value",
+        help="the run folder; with --oracle instead, config overrides of the task's config",
+    )
+    p.add_argument(
+        "--grid", default=None, help="groups to vary: 'a,b', several 'a,b;c,d', or 'all' pairs (default)"
+    )
     p.add_argument(
         "--resolution",
         type=int,
@@ -96,6 +102,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--task", default=None, help="task of --oracle (e.g. gearlift; names as for codesign)")
     p.add_argument("--preset", default=None, help="preset of --oracle's task config")
+    p.add_argument("--config", dest="config_file", default=None, help="YAML file of --oracle's config fields")
     p.set_defaults(func=commands.sweep)
 
     p = sub.add_parser(

@@ -14,6 +14,11 @@ if TYPE_CHECKING:  # the session imports MuJoCo and torch: only when the command
     from eacorl.play.session import PlaySession
 
 
+# Defaulted when the command runs, so that an option given where it is not used can be told from its default.
+DEFAULT_FRAMES = 8
+DEFAULT_SIZE = "640x480"
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "play",
@@ -41,8 +46,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="policy steps to play (default: one episode offscreen, until closed in the viewer)",
     )
-    p.add_argument("--frames", type=int, default=8, help="frames in the filmstrip (default: 8)")
-    p.add_argument("--size", default="640x480", help="frame size WIDTHxHEIGHT (default: 640x480)")
+    p.add_argument(
+        "--frames", type=int, default=None, help=f"frames in the filmstrip (default: {DEFAULT_FRAMES})"
+    )
+    p.add_argument("--size", default=None, help=f"frame size WIDTHxHEIGHT (default: {DEFAULT_SIZE})")
     p.add_argument("--camera", default=None, help="a camera of the model (default: a side view of the robot)")
     p.add_argument("--seed", type=int, default=None, help="seed of the start state (default: the run's seed)")
     p.add_argument(
@@ -63,15 +70,18 @@ def play(args: argparse.Namespace) -> int:
 
     run = Path(args.run)
     if args.demand:
+        _refuse(args, "--demand", "video", "filmstrip", "steps", "frames", "size", "camera")
         return _demand(run, args)
-    size = _size(args.size)
+    _refuse(args, "without --demand", "out")
+    size = _size(args.size or DEFAULT_SIZE)
     if args.steps is not None and args.steps < 1:
         raise ConfigError(f"--steps: need at least 1 policy step, got {args.steps}")
-    if args.frames < 1:
+    if args.frames is not None and args.frames < 1:
         raise ConfigError(f"--frames: need at least 1 frame, got {args.frames}")
     if args.video is None and args.filmstrip is None and has_display():
         from eacorl.play.viewer import play_interactive
 
+        _refuse(args, "in the interactive viewer (no --video or --filmstrip)", "frames", "size", "camera")
         session = _session(run, args)
         play_interactive(session, args.steps)
         return 0
@@ -96,7 +106,13 @@ def play(args: argparse.Namespace) -> int:
     session = _session(run, args)
     try:
         played = play_offscreen(
-            session, args.steps or session.episode_steps, video, filmstrip, args.frames, size, args.camera
+            session,
+            args.steps or session.episode_steps,
+            video,
+            filmstrip,
+            args.frames or DEFAULT_FRAMES,
+            size,
+            args.camera,
         )
     except RenderError as err:
         raise ConfigError(str(err)) from None
@@ -121,12 +137,9 @@ def _design(run: Path, args: argparse.Namespace) -> np.ndarray | None:
     """--design parsed against the run's own design space (None: the run's best design)."""
     if args.design is None:
         return None
-    from eacorl.design.design_map import design_map_for
-    from eacorl.tasks import load_run_config
+    from eacorl.tasks import design_map_of, load_run_config
 
-    cfg = load_run_config(run / "config.yaml")
-    space = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model).space
-    return space.parse(args.design)
+    return design_map_of(load_run_config(run / "config.yaml")).space.parse(args.design)
 
 
 def _demand(run: Path, args: argparse.Namespace) -> int:
@@ -143,6 +156,13 @@ def _demand(run: Path, args: argparse.Namespace) -> int:
     for path in (files.csv, files.markdown, files.torque_speed, files.timeline):
         print(f"wrote {path}")
     return 0
+
+
+def _refuse(args: argparse.Namespace, where: str, *names: str) -> None:
+    """Options that the chosen form of `play` would not use: refused, not ignored."""
+    given = [f"--{name}" for name in names if getattr(args, name) is not None]
+    if given:
+        raise ConfigError(f"play: {', '.join(given)} not used {where}")
 
 
 def _size(text: str) -> tuple[int, int]:

@@ -1,15 +1,31 @@
-"""The co-design loops of SPEC.md section 1 (EA-CoRL, PT-FT and the fixed-design reference)."""
+"""The co-design loop of SPEC.md section 1, and its methods (EA-CoRL, PT-FT, the fixed-design reference).
 
-from eacorl.codesign.loop import CodesignResult, run_codesign
-from eacorl.codesign.run_store import RunStore
-from eacorl.codesign.trainer import Evaluation, Policy, PolicyTrainer, TrainResult
+Names are imported when first used: loading a config checks `codesign.method` against the registry
+(eacorl.codesign.methods.registry) and must import no MuJoCo or torch.
+"""
 
-__all__ = [
-    "CodesignResult",
-    "Evaluation",
-    "Policy",
-    "PolicyTrainer",
-    "RunStore",
-    "TrainResult",
-    "run_codesign",
-]
+from importlib import import_module
+from typing import Any
+
+_LAZY = {
+    "CodesignResult": "eacorl.codesign.loop",
+    "run_codesign": "eacorl.codesign.loop",
+    "Method": "eacorl.codesign.methods.base",
+    "method_named": "eacorl.codesign.methods.registry",
+    "method_names": "eacorl.codesign.methods.registry",
+    "register_method": "eacorl.codesign.methods.registry",
+    "RunStore": "eacorl.codesign.run_store",
+    "LoopState": "eacorl.codesign.state",
+    "Evaluation": "eacorl.rl.types",
+    "Policy": "eacorl.rl.types",
+    "PolicyTrainer": "eacorl.rl.types",
+    "TrainResult": "eacorl.rl.types",
+}
+
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(f"module 'eacorl.codesign' has no attribute '{name}'")
+    return getattr(import_module(_LAZY[name]), name)

@@ -24,9 +24,10 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from eacorl.codesign.trainer import Policy, PolicyTrainer
+from eacorl.codesign.state import LoopState
 from eacorl.evolution.legacy import load_format0
 from eacorl.evolution.optimizer import STATE_FILE, DesignSearch
+from eacorl.rl.types import Policy, PolicyTrainer
 from eacorl.utils.atomic import atomic_write_json, atomic_write_text
 from eacorl.utils.checkpoint import (
     FORMAT,
@@ -40,7 +41,7 @@ from eacorl.utils.folder_lock import FolderLock
 
 KEEP_CHECKPOINTS = 2
 log = logging.getLogger(__name__)
-Restored = tuple[dict[str, Any], dict[str, Policy], DesignSearch | None]
+Restored = tuple[LoopState, dict[str, Policy], DesignSearch | None]
 
 
 class RunStore:
@@ -91,7 +92,7 @@ class RunStore:
     def commit(
         self,
         generation: int,
-        loop_state: dict[str, Any],
+        loop_state: LoopState,
         policies: dict[str, Policy],
         trainer: PolicyTrainer,
         search: DesignSearch | None,
@@ -105,7 +106,7 @@ class RunStore:
             trainer.save(policy, tmp / f"{name}.pt")
         if search is not None:
             search.save(tmp)
-        atomic_write_json(tmp / "loop.json", loop_state)
+        atomic_write_json(tmp / "loop.json", loop_state.to_json())
         write_manifest(tmp)
         if final.exists():
             shutil.rmtree(final)
@@ -119,7 +120,7 @@ class RunStore:
     ) -> Restored:
         """Loop state, policies and (built by `new_search`, None for the fixed design) the optimizer."""
         version = verify_checkpoint(checkpoint, STATE_FILE)
-        loop_state = read_json(checkpoint / "loop.json")
+        loop_state = LoopState.from_json(read_json(checkpoint / "loop.json"))
         policies = {p.stem: _load_policy(trainer, p) for p in sorted(checkpoint.glob("*.pt"))}
         search = None
         if new_search is not None:
@@ -156,13 +157,11 @@ class RunStore:
             raise RunFolderError(f"run folder '{self.root}' has no checkpoint that can be read: {reasons}")
         return None
 
-    def write_views(self, loop_state: dict[str, Any], best: dict[str, Any] | None) -> None:
-        records = loop_state["records"]
-        if records:
-            atomic_write_text(self.table_path, _csv(records))
-        curve = loop_state["curve"]
-        if curve:
-            atomic_write_text(self.curve_path, _csv(curve))
+    def write_views(self, loop_state: LoopState, best: dict[str, Any] | None) -> None:
+        if loop_state.records:
+            atomic_write_text(self.table_path, _csv(loop_state.records))
+        if loop_state.curve:
+            atomic_write_text(self.curve_path, _csv(loop_state.curve))
         if best is not None:
             atomic_write_json(self.best_path, best)
 

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from eacorl.codesign.trainer import Policy, PolicyTrainer
 from eacorl.design.design_space import DesignError, DesignSpace
+from eacorl.rl.types import Policy, PolicyTrainer
 from eacorl.utils.atomic import atomic_write
 
 

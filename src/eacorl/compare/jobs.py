@@ -7,7 +7,6 @@ and eacorl must be installed on every node (the `ray` extra).
 
 from __future__ import annotations
 
-import argparse
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -15,13 +14,12 @@ from itertools import combinations
 from pathlib import Path
 from typing import Any
 
-from eacorl.cli import commands
 from eacorl.codesign.run_store import RunStore
 from eacorl.compare.plan import RunSpec, Status, run_status
 from eacorl.config.loader import save_config
 from eacorl.config.schema import ConfigError, RunCfg
-from eacorl.design.design_map import design_map_for
-from eacorl.tasks import load_run_config
+from eacorl.runs import resume, sweep
+from eacorl.tasks import design_map_of, load_run_config
 
 
 @dataclass(frozen=True)
@@ -33,11 +31,12 @@ class Job:
     num_gpus: float
 
 
-def resources(cfg: RunCfg) -> tuple[int, float]:
+def resources(cfg: RunCfg, gpus_per_run: float = 1.0) -> tuple[int, float]:
     """(threads, num_gpus) of a run of cfg: the most CPU threads any of its phases runs (MuJoCo's rollout,
-    torch, PPO's update; 0 = every core), and one GPU for cuda."""
+    torch, PPO's update; 0 = every core), and `gpus_per_run` GPUs for cuda (a fraction packs several
+    runs on one GPU)."""
     counts = (cfg.env.num_threads, cfg.ppo.torch_threads, cfg.ppo.update_torch_threads)
-    return (0 if 0 in counts else max(counts)), 1.0 if cfg.device.startswith("cuda") else 0.0
+    return (0 if 0 in counts else max(counts)), gpus_per_run if cfg.device.startswith("cuda") else 0.0
 
 
 def ray_num_cpus(threads: int, largest_node_cpus: float) -> float:
@@ -47,8 +46,8 @@ def ray_num_cpus(threads: int, largest_node_cpus: float) -> float:
     return min(float(threads) or largest_node_cpus, largest_node_cpus)
 
 
-def run_job(spec: RunSpec) -> Job:
-    threads, gpus = resources(spec.cfg)
+def run_job(spec: RunSpec, gpus_per_run: float = 1.0) -> Job:
+    threads, gpus = resources(spec.cfg, gpus_per_run)
     return Job(f"{spec.method} seed {spec.seed}", execute_run, (spec,), threads, gpus)
 
 
@@ -61,34 +60,26 @@ def execute_run(spec: RunSpec) -> Status:
         # What `eacorl codesign --out` does before training: the run then repeats from config.yaml alone.
         spec.folder.mkdir(parents=True, exist_ok=True)
         save_config(spec.cfg, spec.folder / "config.yaml")
-    code = commands.resume(argparse.Namespace(run=str(spec.folder)))
-    if code:
-        raise RuntimeError(f"run '{spec.folder}' exited with code {code}")
+    resume(spec.folder)
     return status
 
 
 def missing_sweeps(folder: Path) -> list[tuple[str, str]]:
     """Pairs of design groups that have no sweeps/<a>__<b>.npz yet (none when the space has one group)."""
     cfg = load_run_config(folder / "config.yaml")
-    space = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model).space
+    space = design_map_of(cfg).space
     store = RunStore(folder)
     return [pair for pair in combinations(space.names, 2) if not store.sweep_path(pair).exists()]
 
 
-def sweep_job(folder: Path, pairs: list[tuple[str, str]], resolution: int) -> Job:
-    threads, gpus = resources(load_run_config(folder / "config.yaml"))
+def sweep_job(folder: Path, pairs: list[tuple[str, str]], resolution: int, gpus_per_run: float = 1.0) -> Job:
+    threads, gpus = resources(load_run_config(folder / "config.yaml"), gpus_per_run)
     return Job(f"sweeps of {folder}", execute_sweep, (folder, pairs, resolution), threads, gpus)
 
 
 def execute_sweep(folder: Path, pairs: list[tuple[str, str]], resolution: int) -> None:
     """The heat-map sweeps of a finished run, through the same code as `eacorl sweep RUN --grid`."""
-    grid = ";".join(f"{a},{b}" for a, b in pairs)
-    args = argparse.Namespace(
-        run=str(folder), grid=grid, resolution=resolution, oracle=False, task=None, preset=None
-    )
-    code = commands.sweep(args)
-    if code:
-        raise RuntimeError(f"sweeps of '{folder}' exited with code {code}")
+    sweep(folder, ";".join(f"{a},{b}" for a, b in pairs), resolution)
 
 
 def run_jobs(jobs: list[Job], ray_address: str | None) -> list[Any]:

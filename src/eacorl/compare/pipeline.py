@@ -27,6 +27,7 @@ def run_compare(
     ray_address: str | None = None,
     sweep_resolution: int = 5,
     filmstrips: bool = True,
+    gpus_per_run: float = 1.0,
 ) -> CompareResult:
     # Every folder is checked before any work starts, so a config clash fails at once, not hours in.
     statuses = {spec.folder: run_status(spec) for spec in specs}
@@ -36,12 +37,13 @@ def run_compare(
         f"{counts['start']} to start",
         flush=True,
     )
-    run_jobs([run_job(s) for s in specs if statuses[s.folder] != "done"], ray_address)
+    run_jobs([run_job(s, gpus_per_run) for s in specs if statuses[s.folder] != "done"], ray_address)
 
     best = best_runs(specs)
     if sweep_resolution > 0:
         sweeps = [(folder, missing_sweeps(folder)) for folder in best.values()]
-        run_jobs([sweep_job(f, pairs, sweep_resolution) for f, pairs in sweeps if pairs], ray_address)
+        sweep_jobs = [sweep_job(f, pairs, sweep_resolution, gpus_per_run) for f, pairs in sweeps if pairs]
+        run_jobs(sweep_jobs, ray_address)
     if filmstrips:
         _render_filmstrips(best)
 

@@ -11,12 +11,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+from eacorl.codesign.methods import method_names
 from eacorl.codesign.run_store import RunStore
 from eacorl.config.loader import config_to_yaml
 from eacorl.config.schema import ConfigError, RunCfg
 from eacorl.tasks import load_config, load_run_config
-
-METHODS = ("ea-corl", "pt-ft", "fixed")
 
 Status = Literal["done", "resume", "start"]
 
@@ -43,9 +42,10 @@ def plan_runs(
     config_file: str | None = None,
 ) -> list[RunSpec]:
     """One RunSpec per method and seed 0..seeds-1, with the method and seed set over the overrides."""
-    unknown = [m for m in methods if m not in METHODS]
+    registered = method_names()
+    unknown = [m for m in methods if m not in registered]
     if unknown or not methods:
-        raise ConfigError(f"--methods: unknown method(s) {unknown}; allowed: {', '.join(METHODS)}")
+        raise ConfigError(f"--methods: unknown method(s) {unknown}; allowed: {', '.join(registered)}")
     if len(set(methods)) != len(methods):
         raise ConfigError(f"--methods: a method is listed twice: {methods}")
     if seeds < 1:

@@ -9,11 +9,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from eacorl.utils.errors import ConfigError
+
 DEFAULT_TASK = "chinup"
-
-
-class ConfigError(ValueError):
-    """A configuration value that is not allowed; the message names the field and what is allowed."""
 
 
 def require(ok: bool, name: str, message: str) -> None:
@@ -71,9 +69,11 @@ class CmaesCfg:
 class CodesignCfg:
     """The two loops of SPEC.md section 1: how the policy is trained and carried across generations."""
 
-    method: Literal["ea-corl", "pt-ft", "fixed"] = "ea-corl"
-    # The outer loop's optimizer, by registered name (eacorl.evolution.optimizer_names(): cmaes, optuna-tpe,
-    # and any registered with eacorl.evolution.register_optimizer or an 'eacorl.optimizers' entry point).
+    # Registered names, checked where their registries live when a config is loaded (eacorl.tasks): the
+    # co-design method (eacorl.codesign.method_names(): ea-corl, pt-ft, fixed, and any registered with
+    # register_method or an 'eacorl.methods' entry point), and the outer loop's optimizer
+    # (eacorl.evolution.optimizer_names(): cmaes, optuna-tpe, and 'eacorl.optimizers' entry points).
+    method: str = "ea-corl"
     optimizer: str = "cmaes"
     base_iterations: int = 5000  # PPO iterations of the base (pre-trained) policy
     adaptation_iterations: int = 2500  # N_train: PPO iterations per generation
@@ -94,14 +94,6 @@ class CodesignCfg:
         return max(1, self.base_iterations - self.adaptation_iterations)
 
     def __post_init__(self) -> None:
-        from eacorl.evolution.registry import optimizer_names  # here: the registry imports this module
-
-        names = optimizer_names()
-        require(
-            self.optimizer in names,
-            "optimizer",
-            f"'{self.optimizer}' is not a registered optimizer; registered: {', '.join(names)}",
-        )
         require(
             self.base_iterations >= 1, "base_iterations", f"must be at least 1, got {self.base_iterations}"
         )
@@ -210,17 +202,13 @@ class SimCfg:
     the run's device: CUDA, or Warp's CPU device for tests), auto (warp where the device is CUDA and Warp
     sees it, else cpu)."""
 
-    backend: str = "auto"
+    backend: str = "auto"  # a registered name, checked when a config is loaded (eacorl.tasks)
     # warp only: contacts and constraint rows allocated per world; null: MuJoCo Warp's estimate for the
     # model. A world that overflows them is reset like a blown-up one (and Warp prints which to raise).
     nconmax: int | None = None
     njmax: int | None = None
 
     def __post_init__(self) -> None:
-        from eacorl.envs.backends import AUTO, backend_names  # here: the registry imports this module
-
-        names = [AUTO, *backend_names()]
-        require(self.backend in names, "backend", f"'{self.backend}' is not one of {', '.join(names)}")
         for name in ("nconmax", "njmax"):
             value = getattr(self, name)
             require(value is None or value >= 1, name, f"must be at least 1 or null, got {value}")

@@ -19,10 +19,9 @@ import torch
 
 from eacorl.codesign.run_store import RunStore
 from eacorl.config.schema import ConfigError
-from eacorl.design.design_map import design_map_for
 from eacorl.design.design_space import DesignSpace
 from eacorl.rl.ppo_trainer import PpoTrainer
-from eacorl.tasks import load_run_config, make_env
+from eacorl.tasks import design_map_of, load_run_config, make_env
 
 _FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
@@ -34,9 +33,9 @@ class PlaySession:
         checkpoint = store.latest_checkpoint()
         if checkpoint is None or not (checkpoint / "best.pt").exists() or not store.best_path.exists():
             raise ConfigError(f"play: run '{run}' has no completed generation with a best policy yet")
-        self.space: DesignSpace = design_map_for(
-            cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model
-        ).space
+        # Built once: what playback changes below (device, backend, num_envs) is no part of the design map.
+        design_map = design_map_of(cfg)
+        self.space: DesignSpace = design_map.space
         best = json.loads(store.best_path.read_text())
         self.is_best = design is None
         self.design = self.space.from_dict(best["design"]) if design is None else self.space.validate(design)
@@ -48,7 +47,6 @@ class PlaySession:
             sim=dataclasses.replace(cfg.sim, backend="cpu"),
             env=dataclasses.replace(cfg.env, num_envs=cfg.cmaes.population_size),
         )
-        design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
         self.env = make_env(cfg, design_map)
         with contextlib.redirect_stdout(io.StringIO()):  # rsl_rl prints the networks on construction
             trainer = PpoTrainer(self.env, cfg.ppo, log_dir=None, device="cpu", seed=cfg.seed)

@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from eacorl.report.runs import COLORS, LABELS, Run, Table, best_run
+from eacorl.report.runs import Run, Table, best_run, method_color, method_label
 
 
 def best_so_far(table: Table) -> tuple[np.ndarray, np.ndarray]:
@@ -39,11 +39,11 @@ def fitness_figure(groups: dict[str, list[Run]], path: Path) -> Path:
         x = curves[0][0][:n]
         ys = np.array([c[1][:n] for c in curves])
         mean = ys.mean(axis=0)
-        label = f"{LABELS[method]} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
-        ax.step(x, mean, where="post", color=COLORS[method], label=label, linewidth=2)
+        label = f"{method_label(method)} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
+        ax.step(x, mean, where="post", color=method_color(method), label=label, linewidth=2)
         if len(curves) > 1:
             std = ys.std(axis=0, ddof=1)
-            ax.fill_between(x, mean - std, mean + std, step="post", color=COLORS[method], alpha=0.2)
+            ax.fill_between(x, mean - std, mean + std, step="post", color=method_color(method), alpha=0.2)
     ax.set_title("Best fitness found vs designs evaluated (mean ± std over seeds)")
     ax.set_xlabel("designs evaluated (cumulative)")
     ax.set_ylabel("best-so-far fitness J* (−mean return; lower is better)")
@@ -103,11 +103,11 @@ def _plot_base(ax: Axes, method: str, curves: list[Table]) -> None:
     ys = np.array([_smooth(r[:n], _window(n)) for r in rewards])
     x = np.arange(1, n + 1)
     phase = "universal pre-training" if method == "pt-ft" else "base policy π0 (generation 1)"
-    color = COLORS[method]
+    color = method_color(method)
     with warnings.catch_warnings():  # iterations where no seed had an episode end stay NaN
         warnings.simplefilter("ignore", RuntimeWarning)
         mean = np.nanmean(ys, axis=0)
-        ax.plot(x, mean, color=color, linewidth=2, label=f"{LABELS[method]}: {phase}")
+        ax.plot(x, mean, color=color, linewidth=2, label=f"{method_label(method)}: {phase}")
         if len(ys) > 1:
             std = np.nanstd(ys, axis=0, ddof=1)
             ax.fill_between(x, mean - std, mean + std, color=color, alpha=0.2)
@@ -117,7 +117,7 @@ def _plot_run(ax: Axes, method: str, run: Run) -> None:
     curve = run.curve
     steps = curve["env_steps"]
     reward = _smooth(curve["mean_reward"], _window(len(steps)))
-    color = COLORS[method]
+    color = method_color(method)
     base = _base_phase(curve)
     ax.plot(
         steps[base],
@@ -126,7 +126,7 @@ def _plot_run(ax: Axes, method: str, run: Run) -> None:
         linewidth=1.5,
         linestyle="--",
         alpha=0.8,
-        label=f"{LABELS[method]} seed {run.seed}: base policy",
+        label=f"{method_label(method)} seed {run.seed}: base policy",
     )
     # Each generation's adaptation restarts from π* (EA-CoRL) or π0 (PT-FT); drawn end to end in run order.
     adapt = ~base
@@ -135,7 +135,7 @@ def _plot_run(ax: Axes, method: str, run: Run) -> None:
         np.where(adapt, reward, np.nan),
         color=color,
         linewidth=1.5,
-        label=f"{LABELS[method]} seed {run.seed}: adaptation",
+        label=f"{method_label(method)} seed {run.seed}: adaptation",
     )
     if run.best is not None:
         in_best = curve["generation"] == run.best["generation"]

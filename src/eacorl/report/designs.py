@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from eacorl.codesign.sweep import FitnessGrid
 from eacorl.design.design_space import DesignSpace
 from eacorl.design.hardware import hardware_values
-from eacorl.report.runs import COLORS, LABELS
+from eacorl.report.runs import method_color, method_label
 
 MARKERS = {"ea-corl": "*", "pt-ft": "D", "fixed": "s"}
 
@@ -23,7 +23,7 @@ def radar_figure(space: DesignSpace, designs: dict[str, np.ndarray], path: Path)
     A radar needs three spokes; with fewer groups the same data is drawn as grouped bars.
     """
     entries = [("original (all factors 1)", space.original(), "black", "--")]
-    entries += [(f"{LABELS[m]} best", d, COLORS[m], "-") for m, d in designs.items()]
+    entries += [(f"{method_label(m)} best", d, method_color(m), "-") for m, d in designs.items()]
     names = list(space.names)
     top = float(space.upper.max())
     if len(names) >= 3:
@@ -100,10 +100,10 @@ def heatmap_figure(
                 design[j],
                 design[i],
                 MARKERS[m],
-                color=COLORS[m],
+                color=method_color(m),
                 markeredgecolor="black",
                 markersize=size,
-                label=f"{LABELS[m]} best",
+                label=f"{method_label(m)} best",
                 clip_on=False,  # a design on a bound sits on the frame
             )
         # Grid points at the bounds are cell centres: the map stops at the bounds, halving the edge cells.
@@ -119,7 +119,7 @@ def heatmap_figure(
     assert image is not None
     fig.colorbar(image, ax=list(axes[: len(grids)]), label="fitness J (−mean return; lower is better)")
     fig.suptitle(
-        f"Fitness of {LABELS[method]}'s best policy over pairs of design groups\n"
+        f"Fitness of {method_label(method)}'s best policy over pairs of design groups\n"
         "(groups not on the axes held at its best design)"
     )
     fig.savefig(path, dpi=110)
@@ -136,7 +136,7 @@ def hardware_table(space: DesignSpace, designs: dict[str, np.ndarray]) -> str:
     """Markdown: each actuator's original ratio or pitch beside each method's best."""
     methods = list(designs)
     rows = {m: hardware_values(space, d) for m, d in designs.items()}
-    header = ["actuator", "group", "unit", "original", *(f"{LABELS[m]} best (factor)" for m in methods)]
+    header = ["actuator", "group", "unit", "original", *(f"{method_label(m)} best (factor)" for m in methods)]
     lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
     for k, value in enumerate(hardware_values(space, space.original())):
         cells = [value.actuator, value.group, value.unit, value.format(value.original)]

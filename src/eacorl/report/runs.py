@@ -10,16 +10,28 @@ from typing import Any
 
 import numpy as np
 
+from eacorl.codesign.methods import method_names
 from eacorl.codesign.run_store import RunStore
 from eacorl.codesign.sweep import FitnessGrid
 from eacorl.config.schema import ConfigError, RunCfg
-from eacorl.design.design_map import design_map_for
 from eacorl.design.design_space import DesignSpace
-from eacorl.tasks import load_run_config
+from eacorl.tasks import design_map_of, load_run_config
 
+# How the report shows eacorl's own methods; another method shows under its name, in a colour of its own.
 LABELS = {"ea-corl": "EA-CoRL", "pt-ft": "PT-FT", "fixed": "fixed (original design)"}
 COLORS = {"ea-corl": "tab:blue", "pt-ft": "tab:orange", "fixed": "tab:gray"}
+_OTHER_COLORS = ("tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
 Table = dict[str, np.ndarray]
+
+
+def method_label(method: str) -> str:
+    return LABELS.get(method, method)
+
+
+def method_color(method: str) -> str:
+    others = sorted(m for m in method_names() if m not in COLORS)
+    index = others.index(method) if method in others else len(others)
+    return COLORS.get(method, _OTHER_COLORS[index % len(_OTHER_COLORS)])
 
 
 @dataclass
@@ -67,7 +79,7 @@ def find_runs(root: Path) -> list[Run]:
 def load_run(folder: Path) -> Run:
     store = RunStore(folder)
     cfg = load_run_config(store.config_path)
-    space = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model).space
+    space = design_map_of(cfg).space
     best = json.loads(store.best_path.read_text()) if store.best_path.exists() else None
     return Run(folder, cfg, space, read_table(store.table_path), read_table(store.curve_path), best)
 
@@ -91,10 +103,12 @@ def read_table(path: Path) -> Table:
 
 
 def by_method(runs: list[Run]) -> dict[str, list[Run]]:
-    """Runs grouped by method, methods in the order EA-CoRL, PT-FT, fixed; seeds in order."""
-    order = list(LABELS)
+    """Runs grouped by method, methods in registry order (EA-CoRL, PT-FT, fixed, then the others by name;
+    one no longer registered last), seeds in order."""
+    order = method_names()
     groups: dict[str, list[Run]] = {}
-    for run in sorted(runs, key=lambda r: (order.index(r.method), r.seed)):
+    rank = {m: (order.index(m) if m in order else len(order), m) for m in {r.method for r in runs}}
+    for run in sorted(runs, key=lambda r: (rank[r.method], r.seed)):
         groups.setdefault(run.method, []).append(run)
     return groups
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-from eacorl.report.runs import LABELS, Run
+from eacorl.report.runs import Run, method_label
 
 MIN_SEEDS = 3  # below this per method, no rank test can separate two methods at any usual level
 
@@ -23,7 +23,7 @@ class MethodSummary:
 
     @property
     def label(self) -> str:
-        return LABELS[self.method]
+        return method_label(self.method)
 
 
 def summarise(method: str, runs: list[Run]) -> MethodSummary:
@@ -55,7 +55,7 @@ def compare_methods(a: MethodSummary | None, b: MethodSummary | None) -> str:
     Rank-based, as a handful of seeds says nothing about normality.
     """
     if a is None or b is None:
-        missing = " and ".join(LABELS[m] for m, s in (("ea-corl", a), ("pt-ft", b)) if s is None)
+        missing = " and ".join(method_label(m) for m, s in (("ea-corl", a), ("pt-ft", b)) if s is None)
         return f"No test of EA-CoRL against PT-FT: no finished run of {missing}."
     x, y = a.best_fitness, b.best_fitness
     head = (

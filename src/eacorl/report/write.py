@@ -15,7 +15,7 @@ from eacorl.config.schema import ConfigError
 from eacorl.play.paths import filmstrip_path
 from eacorl.report.curves import fitness_figure, learning_figure
 from eacorl.report.designs import hardware_table, heatmap_figure, radar_figure
-from eacorl.report.runs import LABELS, Run, best_run, by_method, find_runs
+from eacorl.report.runs import Run, best_run, by_method, find_runs, method_label
 from eacorl.report.stats import compare_methods, mean_std, summarise
 
 
@@ -44,7 +44,7 @@ def write_report(root: Path) -> Path:
     lines += [compare_methods(summaries.get("ea-corl"), summaries.get("pt-ft")), ""]
     for method in ("ea-corl", "pt-ft"):
         if method not in groups:
-            missing.append(f"no {LABELS[method]} runs: `eacorl compare --methods ea-corl,pt-ft,fixed`")
+            missing.append(f"no {method_label(method)} runs: `eacorl compare --methods ea-corl,pt-ft,fixed`")
 
     fitness = fitness_figure(groups, figures / "fitness.png")
     learning = learning_figure(groups, figures / "learning_curves.png")
@@ -80,12 +80,13 @@ def _runs_table(groups: dict[str, list[Run]], missing: list[str]) -> list[str]:
             done = run.generations_done
             steps = int(run.table["env_steps"].max()) if run.table else 0
             lines.append(
-                f"| {LABELS[method]} | {run.seed} | {done}/{total} | {len(run.table.get('fitness', []))} | "
+                f"| {method_label(method)} | {run.seed} | {done}/{total} | "
+                f"{len(run.table.get('fitness', []))} | "
                 f"{steps:,} | {run.best_fitness:.3f} | `{run.folder}` |"
             )
             if done < total:
                 missing.append(
-                    f"{LABELS[method]} seed {run.seed} is unfinished ({done}/{total} generations): "
+                    f"{method_label(method)} seed {run.seed} is unfinished ({done}/{total} generations): "
                     f"`eacorl resume {run.folder}`"
                 )
     return lines
@@ -122,11 +123,11 @@ def _heatmaps(
         grids = run.sweeps()
         if not grids:
             missing.append(
-                f"no sweeps of {LABELS[method]}'s best run: `eacorl sweep {run.folder} --grid all`"
+                f"no sweeps of {method_label(method)}'s best run: `eacorl sweep {run.folder} --grid all`"
             )
             continue
         path = heatmap_figure(method, grids, run.space, designs, figures / f"heatmaps_{method}.png")
-        lines += [_image(root, path, f"fitness heat-maps of {LABELS[method]}"), ""]
+        lines += [_image(root, path, f"fitness heat-maps of {method_label(method)}"), ""]
     return lines or ["No heat-maps: no sweeps (see Missing).", ""]
 
 
@@ -140,14 +141,15 @@ def _demand(root: Path, best: dict[str, Run], figures: Path, missing: list[str])
         try:
             files = write_demand(run.folder, figures, f"demand_{method}")
         except ConfigError as err:
-            missing.append(f"no actuator demand of {LABELS[method]}'s best run: {err}")
+            missing.append(f"no actuator demand of {method_label(method)}'s best run: {err}")
             continue
         lines += [
-            f"{LABELS[method]}, best run (seed {run.seed}): its policy on {files.designs}; {files.episodes}.",
+            f"{method_label(method)}, best run (seed {run.seed}): its policy on {files.designs}; "
+            f"{files.episodes}.",
             "",
-            _image(root, files.torque_speed, f"torque-speed points of {LABELS[method]}"),
+            _image(root, files.torque_speed, f"torque-speed points of {method_label(method)}"),
             "",
-            _image(root, files.timeline, f"limits over an episode of {LABELS[method]}"),
+            _image(root, files.timeline, f"limits over an episode of {method_label(method)}"),
             "",
             files.table,
             "",
@@ -161,13 +163,13 @@ def _filmstrips(root: Path, best: dict[str, Run], missing: list[str]) -> list[st
         path = filmstrip_path(run.folder)
         if path.exists():
             lines += [
-                f"{LABELS[method]}, best run (seed {run.seed}):",
+                f"{method_label(method)}, best run (seed {run.seed}):",
                 "",
                 _image(root, path, "filmstrip"),
                 "",
             ]
         else:
-            missing.append(f"no filmstrip of {LABELS[method]}'s best run: `eacorl play {run.folder}`")
+            missing.append(f"no filmstrip of {method_label(method)}'s best run: `eacorl play {run.folder}`")
     return lines or ["No filmstrip (see Missing).", ""]
 
 

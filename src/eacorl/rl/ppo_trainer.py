@@ -22,13 +22,12 @@ from typing import Any
 import numpy as np
 import onnx
 import torch
-from rsl_rl.env import VecEnv
 from rsl_rl.runners import OnPolicyRunner
 from rsl_rl.utils.logger import Logger
 from tensordict import TensorDict
 
-import eacorl
-from eacorl.codesign.trainer import Evaluation, Policy, TrainResult
+from eacorl.envs import CodesignEnv
+from eacorl.rl.types import Evaluation, Policy, TrainResult
 from eacorl.utils.atomic import atomic_write
 from eacorl.utils.checkpoint import CheckpointError
 
@@ -161,7 +160,7 @@ class PpoTrainer:
 
     def __init__(
         self,
-        env: VecEnv,
+        env: CodesignEnv,
         ppo_cfg: Any,
         log_dir: str | None = None,
         device: str = "cpu",
@@ -195,7 +194,7 @@ class PpoTrainer:
         runner.logger.print_every = print_every
         # rsl_rl stores the git state of the code with the logs; of rsl_rl itself by default, which is an
         # installed package (no repository: a warning at every train() call). Keep eacorl's, where it is one.
-        source = Path(eacorl.__file__).resolve()
+        source = Path(__file__).resolve().parents[1] / "__init__.py"  # eacorl's own, without importing it
         in_repository = any((parent / ".git").exists() for parent in source.parents)
         runner.logger.git_status_repos = [str(source)] if in_repository else []
         self._base_schedule = runner.alg.schedule

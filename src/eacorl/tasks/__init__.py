@@ -8,6 +8,8 @@ it loads run configs, typing each one's task_cfg by its task's config class.
 from eacorl.tasks.registry import (
     ENTRY_POINT_GROUP,
     TaskDef,
+    check_names,
+    design_map_of,
     load_config,
     load_run_config,
     make_env,
@@ -17,6 +19,8 @@ from eacorl.tasks.registry import (
 __all__ = [
     "ENTRY_POINT_GROUP",
     "TaskDef",
+    "check_names",
+    "design_map_of",
     "load_config",
     "load_run_config",
     "make_env",

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from eacorl.config.loader import build_config, compose_config, read_config_file
-from eacorl.config.schema import DEFAULT_TASK, ConfigError, RunCfg
+from eacorl.config.schema import DEFAULT_TASK, ConfigError, RunCfg, require
 
 if TYPE_CHECKING:
     from eacorl.design.design_map import DesignMap
@@ -167,6 +167,30 @@ def resolve_task(ref: str) -> TaskDef:
     return found
 
 
+def check_names(cfg: RunCfg) -> RunCfg:
+    """The config's registered names, each against the registry that owns it (eacorl.config, below every
+    registry, checks types and ranges only)."""
+    from eacorl.codesign.methods.registry import method_names
+    from eacorl.envs.backends import AUTO, backend_names
+    from eacorl.evolution.registry import optimizer_names
+
+    names = method_names()
+    require(
+        cfg.codesign.method in names,
+        "codesign.method",
+        f"'{cfg.codesign.method}' is not allowed; allowed values: {', '.join(names)}",
+    )
+    names = optimizer_names()
+    require(
+        cfg.codesign.optimizer in names,
+        "codesign.optimizer",
+        f"'{cfg.codesign.optimizer}' is not a registered optimizer; registered: {', '.join(names)}",
+    )
+    names = [AUTO, *backend_names()]
+    require(cfg.sim.backend in names, "sim.backend", f"'{cfg.sim.backend}' is not one of {', '.join(names)}")
+    return cfg
+
+
 def load_config(
     task: str = DEFAULT_TASK,
     preset: str | None = None,
@@ -175,7 +199,7 @@ def load_config(
 ) -> RunCfg:
     """A task's RunCfg: dataclass defaults < the task's robot < preset (name or .yaml) < file < overrides."""
     definition = resolve_task(task)
-    return compose_config(
+    cfg = compose_config(
         task,
         definition.config,
         defaults={"design": {"robot": str(definition.robot)}},
@@ -183,6 +207,7 @@ def load_config(
         config_file=config_file,
         overrides=overrides,
     )
+    return check_names(cfg)
 
 
 def load_run_config(path: str | Path) -> RunCfg:
@@ -192,7 +217,14 @@ def load_run_config(path: str | Path) -> RunCfg:
         definition = resolve_task(raw["task"])
     except ConfigError as err:
         raise ConfigError(f"config file '{path}': {err}") from None
-    return build_config(raw, definition.config)
+    return check_names(build_config(raw, definition.config))
+
+
+def design_map_of(cfg: RunCfg) -> DesignMap:
+    """The design map a run's config selects: its robot, with the config's bounds and actuator model."""
+    from eacorl.design.design_map import design_map_for
+
+    return design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
 
 
 def make_env(cfg: RunCfg, design_map: DesignMap) -> CodesignVecEnv:

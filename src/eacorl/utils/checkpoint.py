@@ -13,8 +13,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from eacorl.config.schema import ConfigError
 from eacorl.utils.atomic import atomic_write_json
+from eacorl.utils.errors import ConfigError
 
 FORMAT = 1
 MANIFEST = "manifest.json"

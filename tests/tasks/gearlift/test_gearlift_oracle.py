@@ -8,7 +8,7 @@ import numpy as np
 import torch
 
 from eacorl.design.design_map import design_map_for
-from eacorl.tasks import load_config
+from eacorl.tasks import design_map_of, load_config
 from eacorl.tasks.gearlift.env import make_env
 from eacorl.tasks.gearlift.oracle import scripted_returns
 
@@ -66,7 +66,7 @@ def test_both_sides_of_the_trade_off(oracle, gearlift_cfg):
     # The swing alone: the slower, the higher the factor, from the lowest factor on (no torque-bound side).
     axis = oracle.grid_axes["left"]
     designs = np.stack([axis[::10]] * 2, axis=1)
-    returns, _ = scripted_returns(gearlift_cfg, designs)
+    returns, _ = scripted_returns(gearlift_cfg, designs, design_map_of(gearlift_cfg))
     swing = [j for j in range(returns.shape[1]) if j not in lift.values()]
     assert np.all(np.diff(-returns[:, swing], axis=0) > 0)
 
@@ -104,7 +104,7 @@ def test_zero_action_ranks_designs_like_the_oracle(oracle):
 def test_groups_are_independent(gearlift_cfg):
     """The outer-sum grid is exact: one group's return does not depend on the other group's factor."""
     designs = np.array([[2.0, 1.0], [2.0, 3.5]])
-    returns, _ = scripted_returns(gearlift_cfg, designs)
+    returns, _ = scripted_returns(gearlift_cfg, designs, design_map_of(gearlift_cfg))
     np.testing.assert_allclose(returns[0, :2], returns[1, :2], atol=1e-9)
 
 

@@ -24,9 +24,10 @@ import numpy as np
 import torch
 
 from eacorl.config.schema import RunCfg
-from eacorl.design.design_map import design_map_for
+from eacorl.design.design_map import DesignMap
 from eacorl.tasks.gearlift.env import make_task
 from eacorl.tasks.gearlift.task import joint_reward_terms
+from eacorl.tasks.registry import design_map_of
 
 
 @dataclass(frozen=True)
@@ -46,10 +47,10 @@ def oracle_optimum(cfg: RunCfg, resolution: int = 141) -> OracleResult:
     """Sweep `resolution` factors per group over the run's design bounds and return the best design."""
     if resolution < 3:
         raise ValueError(f"resolution must be at least 3, got {resolution}")
-    design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
+    design_map = design_map_of(cfg)
     space = design_map.space
     axes = np.linspace(space.lower, space.upper, resolution)  # [R, G]: row i is every group's i-th factor
-    returns, final_error = scripted_returns(cfg, axes)
+    returns, final_error = scripted_returns(cfg, axes, design_map)
     curves = -np.stack([returns[:, space.joint_group == g].sum(axis=1) for g in range(space.dim)], axis=1)
     names = space.names
     fitness = functools.reduce(np.add.outer, [curves[:, g] for g in range(space.dim)])
@@ -64,9 +65,10 @@ def oracle_optimum(cfg: RunCfg, resolution: int = 141) -> OracleResult:
     )
 
 
-def scripted_returns(cfg: RunCfg, designs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def scripted_returns(
+    cfg: RunCfg, designs: np.ndarray, design_map: DesignMap
+) -> tuple[np.ndarray, np.ndarray]:
     """Per-joint episode return and final |q - q_stop| of the full push, [n_designs, J] each."""
-    design_map = design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model)
     n = len(designs)
     robot, sim, task = make_task(cfg, design_map, num_envs=n)
     sim.set_designs(designs)

@@ -1,7 +1,8 @@
 """What the co-design loops need from reinforcement learning: train a policy on designs, evaluate it.
 
-The loops are written once against this interface; `eacorl.rl.PpoTrainer` implements it with rsl_rl's PPO
-on the batched MuJoCo environments.
+The loops (eacorl.codesign) are written once against this interface; `eacorl.rl.PpoTrainer` implements it
+with rsl_rl's PPO on the batched MuJoCo environments. It lives here, below the loops, so that the trainer
+does not import the layer that calls it; it imports no torch.
 
 Fitness (SPEC.md section 1) is defined by `evaluate`: after a generation's training, every environment
 runs one full episode with the policy's deterministic (mean) action from a fresh randomised start; a

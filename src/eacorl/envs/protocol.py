@@ -1,0 +1,45 @@
+"""What the PPO trainer needs of an environment: rsl_rl's VecEnv plus the co-design hooks.
+
+`CodesignVecEnv` is the one eacorl builds; a task's own env factory may return any object with these.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, Protocol
+
+if TYPE_CHECKING:  # annotations only: naming the protocol imports no torch
+    import numpy as np
+    import torch
+    from tensordict import TensorDict
+
+
+class CodesignEnv(Protocol):
+    # rsl_rl's VecEnv, as OnPolicyRunner and the evaluation use it
+    num_envs: int
+    max_episode_length: int | torch.Tensor
+    device: str | torch.device
+    cfg: Any
+
+    def get_observations(self) -> TensorDict: ...
+
+    def reset(self) -> TensorDict: ...
+
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]: ...
+
+    # the co-design hooks
+    @property
+    def design_index(self) -> np.ndarray:
+        """[N] the design each environment runs."""
+        ...
+
+    def set_designs(self, designs: np.ndarray) -> None:
+        """Give the environments these designs [n, G] (expanded N_env / n each) and reset every one."""
+        ...
+
+    def set_penalty_ramp(self, start_step: int, ramp_steps: int) -> None:
+        """Ramp the task's penalties over ramp_steps steps, start_step of them already done (0: full)."""
+        ...
+
+    def seed(self, seed: int) -> None:
+        """Reseed the reset noise."""
+        ...
