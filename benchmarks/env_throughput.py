@@ -40,7 +40,7 @@ import mujoco.rollout
 import numpy as np
 import torch
 
-from eacorl.config.schema import CmaesCfg, EnvCfg, RunCfg, SimCfg
+from eacorl.config.schema import CmaesCfg, EnvCfg, PpoCfg, RunCfg, SimCfg
 from eacorl.design.design_map import design_map_for, load_design_map, shipped_robot
 from eacorl.envs.backends import resolve_backend
 from eacorl.envs.batched_sim import BatchedSim
@@ -268,6 +268,9 @@ def main() -> None:
     args = parser.parse_args()
     nthread = args.threads or os.cpu_count() or 1
     backend = resolve_backend(run_config(args)).name
+    # As training collects (ppo.torch_threads, set by PpoTrainer): torch's idle OpenMP threads spin on the
+    # cores MuJoCo's rollout threads need; at 2 threads the env step was measured 2-3x slower.
+    torch.set_num_threads(PpoCfg().torch_threads)
 
     design_map = design_map_for("rh5", (0.5, 4.0), "limits")
     grip = Robot(design_map, **SENSORS)
