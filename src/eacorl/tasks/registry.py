@@ -197,7 +197,11 @@ def load_config(
     config_file: str | Path | None = None,
     overrides: Sequence[str] = (),
 ) -> RunCfg:
-    """A task's RunCfg: dataclass defaults < the task's robot < preset (name or .yaml) < file < overrides."""
+    """A task's RunCfg: dataclass defaults < the task's robot < preset (name or .yaml) < file < overrides.
+
+    preset None applies no preset (the dataclass defaults: the original study's); the CLI passes the
+    task's `default_preset` when given none.
+    """
     definition = resolve_task(task)
     cfg = compose_config(
         task,
