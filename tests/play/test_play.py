@@ -14,22 +14,11 @@ from pathlib import Path
 
 import pytest
 from matplotlib import image
+from tiny_runs import ONE_GENERATION
 
 from eacorl.cli.main import main
 from eacorl.play.headless import default_gl_backend
 from eacorl.play.session import PlaySession
-
-TINY = [
-    "cmaes.generations=1",
-    "cmaes.population_size=2",
-    "cmaes.parents=1",
-    "env.num_envs=2",
-    "env.num_threads=1",
-    "env.episode_length_s=0.4",
-    "codesign.base_iterations=2",
-    "ppo.actor_hidden_dims=[16]",
-    "ppo.critic_hidden_dims=[16]",
-]
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="displays are X or Wayland on Linux only")
@@ -49,7 +38,10 @@ def test_headless_default_only_where_nothing_is_chosen() -> None:
 def test_play_writes_an_mp4_and_a_filmstrip(tmp_path: Path) -> None:
     pytest.importorskip("imageio_ffmpeg")
     run = tmp_path / "run"
-    assert main(["codesign", "--task", "gearlift", "--preset", "default", "--out", str(run), *TINY]) == 0
+    assert (
+        main(["codesign", "--task", "gearlift", "--preset", "default", "--out", str(run), *ONE_GENERATION])
+        == 0
+    )
     video = tmp_path / "lift.mp4"
     env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "DISPLAY")}
     args = [str(run), "--video", str(video), "--steps", "12", "--frames", "4", "--size", "160x120"]
@@ -78,7 +70,10 @@ def test_play_names_a_run_without_a_policy(tmp_path: Path, capsys: pytest.Captur
 
 def test_playback_ends_an_episode_on_its_last_pose_not_the_reset_one(tmp_path: Path) -> None:
     run = tmp_path / "run"
-    assert main(["codesign", "--task", "gearlift", "--preset", "default", "--out", str(run), *TINY]) == 0
+    assert (
+        main(["codesign", "--task", "gearlift", "--preset", "default", "--out", str(run), *ONE_GENERATION])
+        == 0
+    )
     session = PlaySession(run)
     for _ in range(session.episode_steps - 1):
         session.step()

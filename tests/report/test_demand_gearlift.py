@@ -13,27 +13,19 @@ from pathlib import Path
 
 import pytest
 from matplotlib import image
+from tiny_runs import ONE_GENERATION
 
 from eacorl.cli.main import main
 from eacorl.report.write import write_report
-
-TINY = [
-    "cmaes.generations=1",
-    "cmaes.population_size=2",
-    "cmaes.parents=1",
-    "env.num_envs=2",
-    "env.num_threads=1",
-    "env.episode_length_s=0.4",
-    "codesign.base_iterations=2",
-    "ppo.actor_hidden_dims=[16]",
-    "ppo.critic_hidden_dims=[16]",
-]
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     run = tmp_path_factory.mktemp("demand") / "run"
-    assert main(["codesign", "--task", "gearlift", "--preset", "default", "--out", str(run), *TINY]) == 0
+    assert (
+        main(["codesign", "--task", "gearlift", "--preset", "default", "--out", str(run), *ONE_GENERATION])
+        == 0
+    )
     return run
 
 
