@@ -31,20 +31,31 @@ class QuadraticTrainer:
         self.trained_from: list[int | None] = []  # id of the start policy of each train() call
         self.train_iterations: list[int] = []
         self.train_rates: list[float] = []
+        self.continued_schedule: list[bool] = []
         self.evaluated: list[tuple[int, np.ndarray, np.ndarray]] = []  # (policy id, designs, reward)
         self.next_id = 0
 
-    def train(self, policy, designs, iterations, learning_rate, seed) -> TrainResult:
+    def train(
+        self, policy, designs, iterations, learning_rate, seed, *, continue_schedule=False
+    ) -> TrainResult:
         if len(self.trained_from) == self.crash_at_call:
             raise Crash
         self.trained_from.append(None if policy is None else policy.state["id"])
         self.train_iterations.append(iterations)
         self.train_rates.append(learning_rate)
+        self.continued_schedule.append(continue_schedule)
         skill = (0.0 if policy is None else policy.state["skill"]) + 1e-3 * iterations
-        new = Policy({"id": self.next_id, "skill": skill})
+        # A schedule that halves the rate in every run it follows (fresh or continued); fine-tuning keeps it.
+        scheduled = policy is None or continue_schedule
+        new = Policy(
+            {"id": self.next_id, "skill": skill, "lr": learning_rate / 2 if scheduled else learning_rate}
+        )
         self.next_id += 1
         curve = np.full(iterations, skill)
         return TrainResult(new, curve, env_steps=iterations * 100)
+
+    def learning_rate(self, policy) -> float:
+        return policy.state["lr"]
 
     def evaluate(self, policy, designs, seed) -> Evaluation:
         rng = np.random.default_rng(seed)

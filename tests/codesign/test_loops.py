@@ -74,6 +74,13 @@ def test_pt_ft_always_fine_tunes_the_same_frozen_policy(tmp_path, space, quadrat
     chunks = -(-cfg.codesign.pretrain_iterations // cfg.codesign.pretrain_resample_interval)
     pretrain_ids = list(range(chunks))
     assert trainer.trained_from[:chunks] == [None, *pretrain_ids[:-1]]  # one policy, trained in chunks
+    # ... as one run: each chunk goes on with the schedule from the rate the last one ended at.
+    rate = cfg.ppo.learning_rate
+    assert trainer.train_rates[:chunks] == [rate / 2**k for k in range(chunks)]
+    assert trainer.continued_schedule[1:chunks] == [True] * (chunks - 1)
+    # Fine-tuning runs at codesign.adaptation_learning_rate, fixed.
+    assert trainer.train_rates[chunks:] == [cfg.codesign.adaptation_learning_rate] * 8
+    assert not any(trainer.continued_schedule[chunks:])
     frozen = pretrain_ids[-1]
     assert trainer.trained_from[chunks:] == [frozen] * 8  # never replaced, never trained further
     # The universal pre-training saw designs across the whole space, not the CMA-ES population.

@@ -168,6 +168,18 @@ def test_fixed_learning_rate_is_honoured(trainer: PpoTrainer, base):
     assert trainer.runner.alg.learning_rate == 0.05
 
 
+def test_a_continued_schedule_goes_on_adapting_the_rate(trainer: PpoTrainer, base):
+    # PT-FT's pre-training in chunks: the adaptive schedule acts from the rate handed over.
+    result = trainer.train(
+        base.policy, DESIGNS, iterations=3, learning_rate=0.05, seed=0, continue_schedule=True
+    )
+    assert trainer.learning_rate(result.policy) != 0.05
+    assert (
+        trainer.learning_rate(base.policy)
+        == base.policy.state["optimizer_state_dict"]["param_groups"][0]["lr"]
+    )
+
+
 def test_save_load_round_trip(trainer: PpoTrainer, base, tmp_path):
     path = tmp_path / "pi.pt"
     trainer.save(base.policy, str(path))

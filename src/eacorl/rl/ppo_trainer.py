@@ -318,8 +318,7 @@ class PpoTrainer:
             model = onnx.load(os.path.join(scratch, "policy.onnx"))
         atomic_write(path, lambda f: f.write(model.SerializeToString()))
 
-    @staticmethod
-    def learning_rate(policy: Policy) -> float:
+    def learning_rate(self, policy: Policy) -> float:
         """The learning rate a snapshot's optimiser was at (where an adaptive schedule had taken it)."""
         return float(policy.state["optimizer_state_dict"]["param_groups"][0]["lr"])
 

@@ -44,9 +44,24 @@ class Evaluation:
 
 class PolicyTrainer(Protocol):
     def train(
-        self, policy: Policy | None, designs: np.ndarray, iterations: int, learning_rate: float, seed: int
+        self,
+        policy: Policy | None,
+        designs: np.ndarray,
+        iterations: int,
+        learning_rate: float,
+        seed: int,
+        *,
+        continue_schedule: bool = False,
     ) -> TrainResult:
-        """Train from `policy` (None: fresh networks) on designs [n, G]; return a new snapshot."""
+        """Train from `policy` (None: fresh networks) on designs [n, G]; return a new snapshot.
+
+        Fresh networks follow the cfg's learning-rate schedule; a snapshot is fine-tuned at the fixed
+        `learning_rate`, unless `continue_schedule` (one training run in chunks, e.g. PT-FT's pre-training).
+        """
+        ...
+
+    def learning_rate(self, policy: Policy) -> float:
+        """The learning rate the snapshot's training ended at (where a schedule had taken it)."""
         ...
 
     def evaluate(self, policy: Policy, designs: np.ndarray, seed: int) -> Evaluation: ...

@@ -44,7 +44,10 @@ def build(cfg: RunCfg) -> Built:
 
 
 def start(cfg: RunCfg, out: str | Path | None = None) -> CodesignResult:
-    """Run a co-design of `cfg` into the new run folder `out` (default runs/<task>_<method>_s<seed>_<time>)."""
+    """Run a co-design of `cfg` into the new run folder `out` (default runs/<task>_<method>_s<seed>_<time>).
+
+    Returns the run's result: its best design and fitness.
+    """
     # The task's name, not its reference: an import path is no folder name.
     name = resolve_task(cfg.task).name
     folder = (

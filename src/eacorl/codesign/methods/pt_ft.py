@@ -33,7 +33,11 @@ class PtFt(Method):
 
 
 def _pretrain_universal(cfg: RunCfg, space: DesignSpace, trainer: PolicyTrainer, state: LoopState) -> Policy:
-    """PPO over designs redrawn uniformly across the whole design space."""
+    """PPO over designs redrawn uniformly across the whole design space.
+
+    One training run in chunks: each chunk goes on with the optimiser and the learning-rate schedule where
+    the last one left them, as EA-CoRL's base training runs in one piece.
+    """
     rng = np.random.default_rng(cfg.seed)
     total = cfg.codesign.pretrain_iterations
     policy: Policy | None = None
@@ -41,7 +45,10 @@ def _pretrain_universal(cfg: RunCfg, space: DesignSpace, trainer: PolicyTrainer,
     while done < total:
         chunk = min(cfg.codesign.pretrain_resample_interval, total - done)
         designs = space.sample_uniform(rng, cfg.cmaes.population_size)
-        result = trainer.train(policy, designs, chunk, cfg.ppo.learning_rate, cfg.seed * 100_003 + done)
+        rate = cfg.ppo.learning_rate if policy is None else trainer.learning_rate(policy)
+        result = trainer.train(
+            policy, designs, chunk, rate, cfg.seed * 100_003 + done, continue_schedule=True
+        )
         state.record_curve(0, "pretrain", result)
         policy = result.policy
         done += chunk
