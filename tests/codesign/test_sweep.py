@@ -13,10 +13,10 @@ def space() -> DesignSpace:
     return DesignSpace([DesignGroup(n, (n,), 0.5, 4.0) for n in ("leg", "arm", "wrist")])
 
 
-def test_grid_minimum_lies_at_the_known_optimum(tmp_path, space, quadratic_trainer):
+def test_grid_runs_through_the_base_design_and_finds_the_known_optimum(tmp_path, space, quadratic_trainer):
     trainer = quadratic_trainer(noise=0.0)
     optimum = quadratic_trainer.optimum
-    base = optimum.copy()
+    base = np.array([1.0, optimum[1], 2.0])  # on the even grid in wrist, off it in leg
     grid = sweep_grid(
         trainer,
         Policy({"id": 0, "skill": 0.0}),
@@ -27,11 +27,12 @@ def test_grid_minimum_lies_at_the_known_optimum(tmp_path, space, quadratic_train
         batch_size=4,
         seed=0,
     )
-    assert grid.fitness.shape == (15, 15)
+    # 15 evenly spaced factors (steps of 0.25), and the base design's leg factor 1.0 is one of them; its
+    # wrist factor 2.0 is one too: the grid is the even one.
+    assert grid.fitness.shape == (15, 15) and grid.resolution == 15
     a, b = np.unravel_index(np.argmin(grid.fitness), grid.fitness.shape)
-    spacing = 3.5 / 14
-    assert abs(grid.axes[0][a] - optimum[0]) <= spacing / 2 + 1e-9
-    assert abs(grid.axes[1][b] - optimum[2]) <= spacing / 2 + 1e-9
+    assert abs(grid.axes[0][a] - optimum[0]) <= 0.125 + 1e-9
+    assert abs(grid.axes[1][b] - optimum[2]) <= 0.125 + 1e-9
     # Every evaluated design held the third group at the base design, and no padding leaked into the grid.
     evaluated = np.concatenate([d for _, d, _ in trainer.evaluated])
     np.testing.assert_allclose(evaluated[:, 1], base[1])
@@ -41,8 +42,15 @@ def test_grid_minimum_lies_at_the_known_optimum(tmp_path, space, quadratic_train
     np.testing.assert_allclose(grid.fitness, expected)
     grid.save(tmp_path / "g.npz")
     again = FitnessGrid.load(tmp_path / "g.npz")
-    assert again.groups == ("leg", "wrist")
+    assert again.groups == ("leg", "wrist") and again.resolution == 15
     np.testing.assert_array_equal(again.fitness, grid.fitness)
+
+    # A base design between grid points becomes one: the cell under its marker holds its own fitness.
+    through = sweep_grid(trainer, Policy({"id": 0, "skill": 0.0}), space, optimum, ("leg", "wrist"), 15, 4, 0)
+    assert through.fitness.shape == (16, 16)
+    a, b = np.unravel_index(np.argmin(through.fitness), through.fitness.shape)
+    assert (through.axes[0][a], through.axes[1][b]) == (optimum[0], optimum[2])
+    assert through.fitness[a, b] == 0.0  # the optimum itself, not a neighbour half a cell away
 
 
 def test_parse_pairs(space):

@@ -170,7 +170,9 @@ def test_link_length_rejects_geoms_it_cannot_stretch(pendulum_map: Path) -> None
     model = pendulum_map.with_name("pendulum.xml")
     _edit(model, '<geom type="sphere" size="0.03"', '<geom type="box" size="0.03 0.03 0.03" euler="0 30 0"')
     _edit(pendulum_map, "bodies: [arm]", "bodies: [bob], axis: [0, 0, -1]")
-    with pytest.raises(DesignError, match=r"body 'bob', geom '#0': none of its axes is along the link axis"):
+    with pytest.raises(
+        DesignError, match=r"body 'bob', geom '#0': none of its axes is within 1 degrees of the link"
+    ):
         load_design_map(str(pendulum_map))
 
 

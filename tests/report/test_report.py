@@ -53,6 +53,7 @@ def test_report_of_a_comparison(comparison: Path) -> None:
     assert "two-sided Mann-Whitney U test, n = 3 and 3 seeds: U = " in text
     assert "smallest possible p is 0.1" in text or "at the 5 % level" in text
     assert "| left gearboxes | left | ratio 1:N | 1:50 |" in text
+    assert "Grid of EA-CoRL's maps: 3 evenly spaced factors per group over its bounds" in text
     # Without filmstrips the report says what is missing, and how to make it.
     assert "no filmstrip of EA-CoRL's best run: `eacorl play" in text
 

@@ -25,6 +25,7 @@ class FitnessGrid:
     fitness: np.ndarray  # [len(axes[0]), len(axes[1])]
     success: np.ndarray
     base_design: np.ndarray
+    resolution: int  # evenly spaced factors per axis; the base design's own factor may add one
 
     def save(self, path: str | Path) -> None:
         atomic_write(
@@ -37,6 +38,7 @@ class FitnessGrid:
                 fitness=self.fitness,
                 success=self.success,
                 base_design=self.base_design,
+                resolution=self.resolution,
             ),
         )
 
@@ -49,6 +51,8 @@ class FitnessGrid:
                 data["fitness"],
                 data["success"],
                 data["base_design"],
+                # Grids saved before the base design was a grid point were all evenly spaced.
+                int(data["resolution"]) if "resolution" in data else len(data["axis0"]),
             )
 
 
@@ -80,14 +84,12 @@ def sweep_grid(
 ) -> FitnessGrid:
     if resolution < 2:
         raise DesignError(f"a grid needs at least 2 points per axis, got {resolution}")
+    base_design = np.asarray(base_design, dtype=float)
     i, j = space.names.index(groups[0]), space.names.index(groups[1])
-    axes = (
-        np.linspace(space.lower[i], space.upper[i], resolution),
-        np.linspace(space.lower[j], space.upper[j], resolution),
-    )
-    designs = np.tile(np.asarray(base_design, dtype=float), (resolution * resolution, 1))
-    designs[:, i] = np.repeat(axes[0], resolution)
-    designs[:, j] = np.tile(axes[1], resolution)
+    axes = tuple(grid_axis(space.lower[k], space.upper[k], resolution, base_design[k]) for k in (i, j))
+    designs = np.tile(base_design, (len(axes[0]) * len(axes[1]), 1))
+    designs[:, i] = np.repeat(axes[0], len(axes[1]))
+    designs[:, j] = np.tile(axes[1], len(axes[0]))
     fitness = np.empty(len(designs))
     success = np.empty(len(designs))
     for start in range(0, len(designs), batch_size):
@@ -97,5 +99,17 @@ def sweep_grid(
         evaluation = trainer.evaluate(policy, padded, seed)
         fitness[start : start + len(chunk)] = -evaluation.reward[: len(chunk)]
         success[start : start + len(chunk)] = evaluation.success[: len(chunk)]
-    shape = (resolution, resolution)
-    return FitnessGrid(groups, axes, fitness.reshape(shape), success.reshape(shape), np.asarray(base_design))
+    shape = (len(axes[0]), len(axes[1]))
+    return FitnessGrid(groups, axes, fitness.reshape(shape), success.reshape(shape), base_design, resolution)
+
+
+def grid_axis(lower: float, upper: float, resolution: int, through: float) -> np.ndarray:
+    """`resolution` evenly spaced factors over the bounds, and `through` (the base design's factor).
+
+    The base design is a grid point, so the map's cell under its marker holds that design's own fitness,
+    not a neighbour's up to half a cell away.
+    """
+    axis = np.linspace(lower, upper, resolution)
+    if np.isclose(axis, through, rtol=0.0, atol=1e-9 * (upper - lower)).any():
+        return axis
+    return np.sort(np.append(axis, through))

@@ -5,7 +5,8 @@ direction of its only child body). Every point p of the body maps to A p with A 
 body frames, geom centres, sites, joints, cameras and lights move out along u, perpendicular offsets stay.
 Geoms keep their cross-section: the size along u grows by s (a capsule's or cylinder's half-length when
 its axis is u, a box's or ellipsoid's half-size on the axis along u), sizes across u stay, spheres keep their
-radius. A body's own position (its parent's length) does not change.
+radius. A geom axis within 1 degree of along or across u counts as exactly so (stock models round their
+angles). A body's own position (its parent's length) does not change.
 
 Mass follows a link of constant linear density. An explicit <inertial> gets mass s m, its centre A c and
 the inertia of the stretched mass: with the second moments C = tr(I)/2 - I about the centre of mass,
@@ -36,7 +37,12 @@ from eacorl.design.laws import LawOptions, ModelEdit, ModelLaw, Targets, body_id
 if TYPE_CHECKING:
     from eacorl.design.design_space import DesignGroup
 
-_TOL = 1e-6  # a geom axis counts as along (or across) the link axis within this cosine
+_TOL = 1e-6  # lengths (m) that count as zero
+# A geom's axis counts as along (or across) the link axis within this angle: stock models place capsules by
+# rounded angles (half_cheetah's shin is 0.37 degrees off the line to its foot); it is stretched as if exact.
+_ALIGNED_DEG = 1.0
+_COS_ALIGNED = math.cos(math.radians(_ALIGNED_DEG))
+_SIN_ALIGNED = math.sin(math.radians(_ALIGNED_DEG))
 _GEOM = mujoco.mjtGeom
 # Volume of a primitive from its size: a geom given by mass keeps its density when stretched.
 _VOLUME: dict[int, Callable[[np.ndarray], float]] = {
@@ -51,14 +57,18 @@ _VOLUME: dict[int, Callable[[np.ndarray], float]] = {
 def _round_axis(u_local: float) -> str:
     """'along', 'across' or 'oblique': where one of a geom's axes lies against the link axis."""
     c = abs(u_local)
-    return "along" if c > 1 - _TOL else "across" if c < _TOL else "oblique"
+    return "along" if c >= _COS_ALIGNED else "across" if c <= _SIN_ALIGNED else "oblique"
 
 
 def _axial(u_local: np.ndarray, where: str) -> int | None:
     """Capsule, cylinder: the half-length (size[1], local z) grows when z is along u; across u it stays."""
     side = _round_axis(u_local[2])
     if side == "oblique":
-        raise DesignError(f"{where}: its axis is oblique to the link axis (a stretched one is no capsule)")
+        angle = math.degrees(math.acos(min(abs(u_local[2]), 1.0)))
+        raise DesignError(
+            f"{where}: its axis is {angle:.1f} degrees off the link axis (over {_ALIGNED_DEG:g} from along "
+            "or across it; a stretched one is no capsule): give the group an 'axis' along it"
+        )
     return 1 if side == "along" else None
 
 
@@ -66,7 +76,10 @@ def _principal(u_local: np.ndarray, where: str) -> int | None:
     """Box, ellipsoid: the half-size on the local axis along u grows; the link axis must be one of them."""
     along = [i for i in range(3) if _round_axis(u_local[i]) == "along"]
     if not along:
-        raise DesignError(f"{where}: none of its axes is along the link axis (a stretched one is no box)")
+        raise DesignError(
+            f"{where}: none of its axes is within {_ALIGNED_DEG:g} degrees of the link axis (a stretched one "
+            "is no box): give the group an 'axis' along one of them"
+        )
     return along[0]
 
 

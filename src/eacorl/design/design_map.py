@@ -38,7 +38,7 @@ import yaml
 from eacorl.design.actuators import actuator_mode
 from eacorl.design.design_space import DesignError, DesignGroup, DesignSpace, HardwareActuator
 from eacorl.design.laws import ActuatorLaw, Targets, get_law
-from eacorl.design.model_file import compile_spec, load_spec
+from eacorl.design.model_file import bake_total_mass, compile_spec, load_spec
 
 _TOP_KEYS = {"model", "model_actuators", "groups", "limits", "pd_gains"}
 _GROUP_KEYS = {"name", "bounds", "law"}
@@ -124,6 +124,7 @@ def load_design_map(
 def _bind(space: DesignSpace, model_path: Path, where: str) -> DesignSpace:
     """The space with its model-reading groups checked against the model file and given its figures."""
     spec = load_spec(model_path)
+    bake_total_mass(spec)  # as the robot does: the figures are those of the model it simulates
     model = compile_spec(spec, f"model file '{model_path}'")
     groups = [
         dataclasses.replace(g, options=g.design_law.bind(g, spec, model, f"{where}, group '{g.name}'"))

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
 from eacorl.design.errors import DesignError
 
@@ -25,3 +26,29 @@ def compile_spec(spec: mujoco.MjSpec, what: str) -> mujoco.MjModel:
         return spec.compile()
     except ValueError as err:
         raise DesignError(f"MuJoCo cannot compile {what}: {err}") from None
+
+
+def bake_total_mass(spec: mujoco.MjSpec) -> float | None:
+    """Turn the compiler's `settotalmass` into the masses it implies, in the spec; return that total.
+
+    MuJoCo rescales every mass and inertia to `settotalmass` after each compile, so a model compiled per
+    design (link_length) would be scaled back to the original's total and lose the mass its law adds. Once
+    baked, each compile keeps the original design's scale and nothing else. None: the model sets no total.
+    """
+    total = spec.compiler.settotalmass
+    if total <= 0:
+        return None
+    spec.compiler.settotalmass = -1
+    scale = total / float(np.sum(compile_spec(spec.copy(), "the model without its settotalmass").body_mass))
+    for geom in spec.geoms:
+        if np.isnan(geom.mass):
+            geom.density *= scale
+        else:
+            geom.mass *= scale
+    for body in spec.bodies:
+        if body.explicitinertial:
+            body.mass *= scale
+            body.inertia = body.inertia * scale
+            if not np.isnan(body.fullinertia[0]):
+                body.fullinertia = body.fullinertia * scale
+    return float(total)

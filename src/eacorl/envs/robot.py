@@ -29,7 +29,7 @@ from eacorl.design.actuators import ModelChange, actuator_mode
 from eacorl.design.design_map import DesignMap
 from eacorl.design.design_space import DesignError
 from eacorl.design.laws import ModelEdit
-from eacorl.design.model_file import compile_spec, load_spec
+from eacorl.design.model_file import bake_total_mass, compile_spec, load_spec
 from eacorl.envs.task import ContactSensor
 
 __all__ = ["Robot", "load_spec"]  # load_spec: where scripts have always found it
@@ -57,12 +57,19 @@ class Robot:
         self.path = Path(model_path) if model_path is not None else design_map.model_path
         where = f"model file '{self.path}'"
         spec = load_spec(self.path)
+        total_mass = bake_total_mass(spec)
         joints = self.space.joints
         self._check_joints(spec, joints)
         installed = actuator_mode(design_map.model_actuators, f"design map '{design_map.path}'").install(
             spec, joints, design_map.torque, design_map.kp, design_map.kd, where
         )
         changes = list(installed.changes)
+        if total_mass is not None:
+            changes.append(
+                ModelChange(
+                    "masses scaled", f"to the compiler's settotalmass {total_mass:g} kg, once, in the model"
+                )
+            )
         changes += [
             ModelChange(
                 "sensor kept", f"'{s.name}' ({mujoco.mjtSensor(s.type).name.removeprefix('mjSENS_').lower()})"

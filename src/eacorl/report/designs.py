@@ -80,17 +80,15 @@ def heatmap_figure(
     for ax, grid in zip(axes, grids, strict=False):
         a, b = grid.groups
         i, j = space.names.index(a), space.names.index(b)
-        extent = _extent(grid.axes[1]) + _extent(grid.axes[0])
         # Shared colour scale over all maps, so the panels compare; reversed so the best (lowest) is bright.
-        image = ax.imshow(
+        # The grid runs through the base design, so cells are not all one size: pcolormesh, not imshow.
+        image = ax.pcolormesh(
+            cell_edges(grid.axes[1], space.lower[j], space.upper[j]),
+            cell_edges(grid.axes[0], space.lower[i], space.upper[i]),
             grid.fitness,
-            origin="lower",
-            extent=extent,
-            aspect="auto",
             cmap="viridis_r",
             vmin=low,
             vmax=high,
-            interpolation="nearest",
         )
         ax.plot(1.0, 1.0, "P", color="white", markeredgecolor="black", markersize=9, label="original")
         # EA-CoRL's star last, on top: methods often land on the same design.
@@ -106,7 +104,6 @@ def heatmap_figure(
                 label=f"{method_label(m)} best",
                 clip_on=False,  # a design on a bound sits on the frame
             )
-        # Grid points at the bounds are cell centres: the map stops at the bounds, halving the edge cells.
         ax.set_xlim(space.lower[j], space.upper[j])
         ax.set_ylim(space.lower[i], space.upper[i])
         ax.set_xlabel(f"{b} factor d")
@@ -126,10 +123,11 @@ def heatmap_figure(
     return path
 
 
-def _extent(axis: np.ndarray) -> list[float]:
-    """Cell edges around grid points, so each cell is centred on the design it was evaluated at."""
-    half = (axis[1] - axis[0]) / 2 if len(axis) > 1 else 0.5
-    return [float(axis[0] - half), float(axis[-1] + half)]
+def cell_edges(axis: np.ndarray, lower: float, upper: float) -> np.ndarray:
+    """Edges halfway between grid points, the outer ones at the bounds: each cell holds the designs
+    nearer to its grid point than to any other, and the map stops at the bounds."""
+    middle = (axis[1:] + axis[:-1]) / 2
+    return np.concatenate([[min(lower, axis[0])], middle, [max(upper, axis[-1])]])
 
 
 def hardware_table(space: DesignSpace, designs: dict[str, np.ndarray]) -> str:

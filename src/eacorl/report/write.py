@@ -11,7 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
+from eacorl.codesign.sweep import FitnessGrid
 from eacorl.config.schema import ConfigError
+from eacorl.design.design_space import DesignSpace
 from eacorl.play.paths import filmstrip_path
 from eacorl.report.curves import fitness_figure, learning_figure
 from eacorl.report.designs import hardware_table, heatmap_figure, radar_figure
@@ -128,7 +130,36 @@ def _heatmaps(
             continue
         path = heatmap_figure(method, grids, run.space, designs, figures / f"heatmaps_{method}.png")
         lines += [_image(root, path, f"fitness heat-maps of {method_label(method)}"), ""]
+        lines += [grid_resolution(method, grids, run.space, designs), ""]
     return lines or ["No heat-maps: no sweeps (see Missing).", ""]
+
+
+def grid_resolution(method: str, grids: list[FitnessGrid], space: DesignSpace, designs: dict) -> str:
+    """The maps' grid in words, and which marked designs share a cell (their values are then one)."""
+    label = method_label(method)
+    steps = ", ".join(
+        f"{(space.upper[k] - space.lower[k]) / (grids[0].resolution - 1):.3g} ({name})"
+        for k, name in enumerate(space.names)
+    )
+    text = (
+        f"Grid of {label}'s maps: {grids[0].resolution} evenly spaced factors per group over its bounds "
+        f"(steps of {steps}), plus its best design's own factor, so the cell under {label}'s own marker "
+        "holds that design's fitness."
+    )
+    shared = []
+    for grid in grids:
+        i, j = (space.names.index(n) for n in grid.groups)
+        cells: dict[tuple[int, int], list[str]] = {}
+        for m, design in designs.items():
+            cell = (
+                int(np.argmin(abs(grid.axes[0] - design[i]))),
+                int(np.argmin(abs(grid.axes[1] - design[j]))),
+            )
+            cells.setdefault(cell, []).append(method_label(m))
+        shared += [f"{' and '.join(n)} on {' × '.join(grid.groups)}" for n in cells.values() if len(n) > 1]
+    if shared:
+        return text + " Marked designs that share a cell: " + "; ".join(shared) + "."
+    return text + " Every marked best design lies in a cell of its own."
 
 
 def _demand(root: Path, best: dict[str, Run], figures: Path, missing: list[str]) -> list[str]:
