@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Every GPU figure of the README in one run, for a machine with a CUDA GPU (GPU time is short: prepared here,
+# run as one command). Installs the warp extra into the current environment (a CUDA build of torch must be
+# there already), then prints, each under its own heading:
+#   1. the card (nvidia-smi) and what `sim.backend=auto` picks;
+#   2. the warp backend's tests (the parity tests run on Warp's CPU device and on CUDA where Warp sees it);
+#   3. env_throughput at 4096 environments (raw MuJoCo Warp stepping, the env, env_vs_raw_ratio, memory);
+#   4. training_throughput with the paper preset's network at 4096 environments (train_vs_env_ratio,
+#      paper_study_hours);
+#   5. a short paper-preset co-design on the GPU, end to end (2 generations).
+# Usage: bash benchmarks/gpu_check.sh [OUT]   (OUT: folder of the logs and the run, default gpu_check/)
+set -uo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-gpu_check}
+mkdir -p "$out"
+step() { echo; echo "=== $1 ==="; }
+status=0
+run() { "$@" || { echo "FAILED ($?): $*"; status=1; }; }
+
+pip install -q -e ".[gpu,dev]" || exit 1
+step "card"
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv
+python -c "import torch; print('torch', torch.__version__, 'cuda', torch.version.cuda, torch.cuda.get_device_name())"
+step "warp backend tests, CPU and CUDA"
+run timeout 900 python -m pytest -q tests/envs/test_warp_sim.py tests/envs/test_warp_backend.py tests/envs/test_warp_codesign.py
+step "env throughput, warp on cuda, 4096 environments"
+run timeout 600 python benchmarks/env_throughput.py --backend warp --device cuda --num-envs 4096
+step "training throughput, paper network, warp on cuda, 4096 environments"
+run timeout 900 python benchmarks/training_throughput.py --preset paper --backend warp --device cuda \
+  --num-envs 4096 cmaes.population_size=64
+step "a short co-design of the paper preset on the GPU"
+rm -rf "$out/paper_gpu"
+run timeout 1200 eacorl codesign --preset paper --device cuda --out "$out/paper_gpu" cmaes.generations=2 \
+  codesign.base_iterations=50 codesign.adaptation_iterations=20
+exit $status
