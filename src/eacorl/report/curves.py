@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from eacorl.report.runs import Run, Table, best_run, method_color, method_label
+from eacorl.report.runs import Run, Table, best_run, method_color, method_label, method_shown
 
 
 def best_so_far(table: Table) -> tuple[np.ndarray, np.ndarray]:
@@ -102,7 +102,7 @@ def _plot_base(ax: Axes, method: str, curves: list[Table]) -> None:
         return
     ys = np.array([_smooth(r[:n], _window(n)) for r in rewards])
     x = np.arange(1, n + 1)
-    phase = "universal pre-training" if method == "pt-ft" else "base policy π0 (generation 1)"
+    phase = method_shown(method).first_phase
     color = method_color(method)
     with warnings.catch_warnings():  # iterations where no seed had an episode end stay NaN
         warnings.simplefilter("ignore", RuntimeWarning)

@@ -9,12 +9,11 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from eacorl.codesign.methods import method_names
 from eacorl.codesign.sweep import FitnessGrid
 from eacorl.design.design_space import DesignSpace
 from eacorl.design.hardware import hardware_values
-from eacorl.report.runs import method_color, method_label
-
-MARKERS = {"ea-corl": "*", "pt-ft": "D", "fixed": "s"}
+from eacorl.report.runs import method_color, method_label, method_shown
 
 
 def radar_figure(space: DesignSpace, designs: dict[str, np.ndarray], path: Path) -> Path:
@@ -91,13 +90,14 @@ def heatmap_figure(
             vmax=high,
         )
         ax.plot(1.0, 1.0, "P", color="white", markeredgecolor="black", markersize=9, label="original")
-        # EA-CoRL's star last, on top: methods often land on the same design.
-        for m, design in sorted(designs.items(), key=lambda item: item[0] == "ea-corl"):
-            size = 13 if m == "ea-corl" else 10
+        # The first registered method (EA-CoRL's star) last, on top: methods often land on one design.
+        for m, design in sorted(designs.items(), key=lambda item: -_registry_rank(item[0])):
+            shown = method_shown(m)
+            size = 13 if shown.marker == "*" else 10  # a star is small for its marker size
             ax.plot(
                 design[j],
                 design[i],
-                MARKERS[m],
+                shown.marker,
                 color=method_color(m),
                 markeredgecolor="black",
                 markersize=size,
@@ -121,6 +121,11 @@ def heatmap_figure(
     )
     fig.savefig(path, dpi=110)
     return path
+
+
+def _registry_rank(method: str) -> int:
+    names = method_names()
+    return names.index(method) if method in names else len(names)
 
 
 def cell_edges(axis: np.ndarray, lower: float, upper: float) -> np.ndarray:

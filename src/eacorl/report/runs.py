@@ -10,28 +10,37 @@ from typing import Any
 
 import numpy as np
 
-from eacorl.codesign.methods import method_names
+from eacorl.codesign.methods import Method, method_named, method_names
 from eacorl.codesign.run_store import RunStore
 from eacorl.codesign.sweep import FitnessGrid
 from eacorl.config.schema import ConfigError, RunCfg
 from eacorl.design.design_space import DesignSpace
 from eacorl.tasks import design_map_of, load_run_config
 
-# How the report shows eacorl's own methods; another method shows under its name, in a colour of its own.
-LABELS = {"ea-corl": "EA-CoRL", "pt-ft": "PT-FT", "fixed": "fixed (original design)"}
-COLORS = {"ea-corl": "tab:blue", "pt-ft": "tab:orange", "fixed": "tab:gray"}
-_OTHER_COLORS = ("tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
+# Colours for methods that name none, in the order of their names.
+_SPARE_COLORS = ("tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
 Table = dict[str, np.ndarray]
 
 
+def method_shown(method: str) -> Method:
+    """The registered method of a run folder's `codesign.method`, for its display; a method whose package
+    is not installed here shows as a plain Method under its name."""
+    try:
+        return method_named(method)
+    except ConfigError:
+        return Method(method)
+
+
 def method_label(method: str) -> str:
-    return LABELS.get(method, method)
+    return method_shown(method).label or method
 
 
 def method_color(method: str) -> str:
-    others = sorted(m for m in method_names() if m not in COLORS)
-    index = others.index(method) if method in others else len(others)
-    return COLORS.get(method, _OTHER_COLORS[index % len(_OTHER_COLORS)])
+    color = method_shown(method).color
+    if color is not None:
+        return color
+    uncoloured = sorted(m for m in {*method_names(), method} if method_shown(m).color is None)
+    return _SPARE_COLORS[uncoloured.index(method) % len(_SPARE_COLORS)]
 
 
 @dataclass

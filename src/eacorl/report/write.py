@@ -17,7 +17,7 @@ from eacorl.design.design_space import DesignSpace
 from eacorl.play.paths import filmstrip_path
 from eacorl.report.curves import fitness_figure, learning_figure
 from eacorl.report.designs import hardware_table, heatmap_figure, radar_figure
-from eacorl.report.runs import Run, best_run, by_method, find_runs, method_label
+from eacorl.report.runs import Run, best_run, by_method, find_runs, method_label, method_shown
 from eacorl.report.stats import compare_methods, mean_std, summarise
 
 
@@ -55,7 +55,9 @@ def write_report(root: Path) -> Path:
 
     best = {m: b for m, b in ((m, best_run(rs)) for m, rs in groups.items()) if b is not None}
     # The fixed reference's design is the original, which every figure and table shows already.
-    designs = {m: d for m, r in best.items() if m != "fixed" and (d := r.best_design()) is not None}
+    designs = {
+        m: d for m, r in best.items() if method_shown(m).evolves and (d := r.best_design()) is not None
+    }
     radar = radar_figure(space, designs, figures / "designs.png")
     lines += ["## Best designs", "", _image(root, radar, "radar chart of the best designs"), ""]
     lines += [

@@ -2,8 +2,8 @@
 
 A method says how a generation's policy starts, which policy is kept after it, whether it trains
 something before the first generation, and where its designs come from; the loop (eacorl.codesign.loop)
-calls it and knows no method by name. eacorl's own are "module:attribute" references imported when
-first used. Add one from your package, in code:
+calls it and knows no method by name; the report shows it by its own `label`, `color` and `marker`.
+eacorl's own are "module:attribute" references imported when first used. Add one from your package, in code:
 
     from eacorl.codesign.methods import Method, register_method
 

@@ -19,6 +19,12 @@ class Method:
     """One co-design method. Subclass it, override what differs, and register it (register_method)."""
 
     evolves = True  # whether an optimizer proposes the designs (False: no optimizer, nothing to save)
+    # How reports show it: its label (None: its name), its colour (None: one of the report's spare ones),
+    # the marker of its best design, and what its first training phase is called.
+    label: str | None = None
+    color: str | None = None
+    marker: str = "o"
+    first_phase: str = "base policy π0 (generation 1)"
 
     def __init__(self, name: str) -> None:
         self.name = name  # as registered, and as codesign.method and the run table record it

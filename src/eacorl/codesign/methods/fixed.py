@@ -12,6 +12,9 @@ from eacorl.rl.types import Policy
 
 class Fixed(Method):
     evolves = False
+    label = "fixed (original design)"
+    color = "tab:gray"
+    marker = "s"
 
     def designs(self, search: DesignSearch | None, space: DesignSpace, population: int) -> np.ndarray:
         # The same design over the whole population: the same environments and budget as the others.

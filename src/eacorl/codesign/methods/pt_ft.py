@@ -17,6 +17,11 @@ from eacorl.rl.types import Policy, PolicyTrainer
 
 
 class PtFt(Method):
+    label = "PT-FT"
+    color = "tab:orange"
+    marker = "D"
+    first_phase = "universal pre-training"
+
     def prepare(
         self, cfg: RunCfg, space: DesignSpace, trainer: PolicyTrainer, state: LoopState, policies: Policies
     ) -> bool:
