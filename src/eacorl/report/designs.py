@@ -25,6 +25,10 @@ def radar_figure(space: DesignSpace, designs: dict[str, np.ndarray], path: Path)
     entries += [(f"{method_label(m)} best", d, method_color(m), "-") for m, d in designs.items()]
     names = list(space.names)
     top = float(space.upper.max())
+    laws = {g.law for g in space.groups}
+    # What the factor scales: one law's name (gear ratio, link length...), or "design" for a mix.
+    factor = f"{next(iter(laws)).replace('_', ' ')} factor d" if len(laws) == 1 else "design factor d"
+    factor = factor.replace("gear ratio", "gear-ratio")
     if len(names) >= 3:
         fig = Figure(figsize=(6.4, 6.8), layout="constrained")
         ax = fig.add_subplot(projection="polar")
@@ -38,7 +42,7 @@ def radar_figure(space: DesignSpace, designs: dict[str, np.ndarray], path: Path)
         ax.set_ylim(0, top)
         ax.set_rlabel_position(90 / len(names))
         ax.set_title(
-            f"Best designs: gear-ratio factor d per group (radius; bounds {space.lower.min():g}–{top:g})",
+            f"Best designs: {factor} per group (radius; bounds {space.lower.min():g}–{top:g})",
             pad=14,
         )
         fig.legend(loc="outside lower center", ncol=len(entries), fontsize=9)
@@ -50,10 +54,10 @@ def radar_figure(space: DesignSpace, designs: dict[str, np.ndarray], path: Path)
         for n, (label, design, color, _) in enumerate(entries):
             ax.bar(x + (n - (len(entries) - 1) / 2) * width, design, width, color=color, label=label)
         ax.set_xticks(x, names)
-        ax.set_ylabel("gear-ratio factor d (1 = original)")
+        ax.set_ylabel(f"{factor} (1 = original)")
         ax.set_xlabel("design group")
         ax.set_ylim(0, top)
-        ax.set_title("Best designs: gear-ratio factor per group")
+        ax.set_title(f"Best designs: {factor} per group")
         ax.legend(fontsize=9)
     fig.savefig(path, dpi=120)
     return path
