@@ -34,7 +34,7 @@ def test_the_report_names_the_grid_and_the_marked_designs_that_share_a_cell() ->
     best = {"ea-corl": np.array([1.7, 1.0, 3.0]), "pt-ft": np.array([1.8, 3.9, 3.0])}
     grids = [_grid(pair, best["ea-corl"]) for pair in (("leg", "arm"), ("leg", "wrist"), ("arm", "wrist"))]
     text = grid_resolution("ea-corl", grids, SPACE, best)
-    assert "8 evenly spaced factors per group over its bounds (steps of 0.5 (leg), 0.5 (arm)" in text
+    assert "8 evenly spaced factors per group over its bounds (steps of 0.5), plus its best design's" in text
     # leg 1.7 and 1.8 fall in the cell of 1.7, wrist 3.0 in the same: they share it on leg x wrist only.
     assert text.endswith("Marked designs that share a cell: EA-CoRL and PT-FT on leg × wrist.")
     apart = {"ea-corl": best["ea-corl"], "pt-ft": np.array([3.0, 3.9, 0.5])}

@@ -139,9 +139,13 @@ def _heatmaps(
 def grid_resolution(method: str, grids: list[FitnessGrid], space: DesignSpace, designs: dict) -> str:
     """The maps' grid in words, and which marked designs share a cell (their values are then one)."""
     label = method_label(method)
-    steps = ", ".join(
-        f"{(space.upper[k] - space.lower[k]) / (grids[0].resolution - 1):.3g} ({name})"
-        for k, name in enumerate(space.names)
+    widths = [
+        f"{(space.upper[k] - space.lower[k]) / (grids[0].resolution - 1):.3g}" for k in range(space.dim)
+    ]
+    steps = (
+        widths[0]
+        if len(set(widths)) == 1
+        else ", ".join(f"{w} ({n})" for w, n in zip(widths, space.names, strict=True))
     )
     text = (
         f"Grid of {label}'s maps: {grids[0].resolution} evenly spaced factors per group over its bounds "

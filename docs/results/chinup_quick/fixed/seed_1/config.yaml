@@ -15,6 +15,7 @@ cmaes:
   generations: 10
 codesign:
   method: fixed
+  optimizer: cmaes
   base_iterations: 300
   adaptation_iterations: 50
   adaptation_learning_rate: 0.0001
@@ -46,17 +47,22 @@ ppo:
   activation: elu
   empirical_normalization: true
   torch_threads: 1
-  update_torch_threads: 0
+  update_torch_threads: 1
 env:
   num_envs: 256
-  num_threads: 0
+  num_threads: 1
   decimation: 4
   episode_length_s: 5.0
+sim:
+  backend: auto
+  nconmax: null
+  njmax: null
 task_cfg:
   grip: constraint
   rewards:
     chin_up: 30.0
     head_height: 50.0
+    body_bar_load: -10.0
     hollow_cylinder: -2.0
     base_position: -2.0
     joint_regularisation: -0.5
@@ -77,6 +83,12 @@ task_cfg:
   fall_height: 0.3
   hand_off_bar: 0.1
   feet_off_floor: 0.02
+  max_body_bar_load: 0.05
+  bar_geom: bar
+  robot_root_body: pelvis
+  hand_bodies:
+  - hand_l
+  - hand_r
   mirror_pairs:
   - - LLHip3
     - LRHip3

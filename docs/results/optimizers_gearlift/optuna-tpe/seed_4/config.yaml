@@ -53,6 +53,10 @@ env:
   num_threads: 0
   decimation: 4
   episode_length_s: 1.5
+sim:
+  backend: auto
+  nconmax: null
+  njmax: null
 task_cfg:
   rewards:
     target: 0.05
