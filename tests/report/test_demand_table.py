@@ -15,6 +15,7 @@ from eacorl.play.demand import DemandRecord
 from eacorl.report.demand import (
     demand_table,
     joint_demand,
+    peak_speed_table,
     timeline_figure,
     torque_speed_figure,
     write_table_csv,
@@ -112,3 +113,20 @@ def test_figures_are_drawn(record: DemandRecord, tmp_path: Path) -> None:
     ):
         pixels = image.imread(path)
         assert pixels.shape[0] > 200 and pixels[..., :3].std() > 0.05
+
+
+def test_peak_speed_table_tells_braking_from_motoring(record: DemandRecord) -> None:
+    # a2's steps over its limit: -5 in episode 2 (its steps after the end, at 50, do not count).
+    braking = dataclasses.replace(record, torque=np.zeros_like(record.torque))
+    braking.torque[0, 1, 1] = 30.0  # delivered 30 - 5 * (-5) = 55 > 0 against qd = -5 < 0: braking
+    motoring = dataclasses.replace(record, torque=np.zeros_like(record.torque))
+    motoring.torque[0, 1, 1] = -30.0  # delivered -30 + 25 = -5 along qd = -5: driving it on
+    table = peak_speed_table({"brakes": braking, "drives": motoring})
+    header, _, brakes, drives = table.splitlines()
+    groups = "arm: peak q̇; above q̇_max (braking) | leg: peak q̇; above q̇_max (braking)"
+    assert header == f"| run | {groups} | every peak ≤ 1.1 |"
+    # The arm group has a1 and a2: 12 valid steps, one over the limit, a2's peak 5 / 4.
+    assert brakes == "| brakes | 1.25; 8.3% (100%) | 0.00; 0.0% (–) | **no** |"
+    assert drives == "| drives | 1.25; 8.3% (0%) | 0.00; 0.0% (–) | **no** |"
+    within = dataclasses.replace(record, qd=record.qd / 2)
+    assert peak_speed_table({"slow": within}).splitlines()[-1].endswith("| yes |")

@@ -27,6 +27,7 @@ from eacorl.design.design_space import DesignSpace
 from eacorl.play.demand import DemandRecord, record_demand
 
 AT_LIMIT = 0.02  # a step is at a limit within 2 % of it
+SPEED_BOUND = 1.1  # a policy that respects its design's speed limit stays within 10 % of it
 DEFINITION = (
     "Torque is the drive's: the PD torque clipped to ±τ_max(d), as a fraction |τ| / τ_max(d) (RMS over "
     "the steps); speed is |q̇| / q̇_max(d). A step is at the torque limit when |τ| ≥ "
@@ -86,6 +87,34 @@ def demand_table(records: list[DemandRecord]) -> str:
         cells = [joint, _group_name(space, space.joint_group[j])]
         cells += [fmt.format(getattr(d, field)[j]) for field, _, fmt in _COLUMNS for d in demands]
         lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def peak_speed_table(records: dict[str, DemandRecord]) -> str:
+    """Markdown: one row per labelled record (a seed's best policy on its best design); per driving group,
+    the peak |q̇| / q̇_max(d) of its joints, the share of its joints' steps above q̇_max(d), and how many of
+    those the drive brakes (delivered torque against the motion: the load back-drives it, which a motor
+    drive allows; one driving the joint past its no-load speed would be motoring). Last, whether every
+    group's peak is within SPEED_BOUND."""
+    space = next(iter(records.values())).space
+    groups = _driving_groups(space)
+    header = ["run", *(f"{_group_name(space, g)}: peak q̇; above q̇_max (braking)" for g, _ in groups)]
+    header.append(f"every peak ≤ {SPEED_BOUND}")
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    for label, record in records.items():
+        speed = np.abs(record.qd) / record.qd_max
+        valid = np.broadcast_to(record.valid[..., None], speed.shape)
+        above = valid & (speed > 1.0)
+        braking = above & (record.output_torque * record.qd < 0)
+        cells, within = [], True
+        for _, joints in groups:
+            peak = float(speed[..., joints][valid[..., joints]].max())
+            count = int(above[..., joints].sum())
+            share = count / valid[..., joints].sum()
+            brakes = f"{braking[..., joints].sum() / count:.0%}" if count else "–"
+            cells.append(f"{peak:.2f}; {share:.1%} ({brakes})")
+            within &= peak <= SPEED_BOUND
+        lines.append("| " + " | ".join([label, *cells, "yes" if within else "**no**"]) + " |")
     return "\n".join(lines)
 
 

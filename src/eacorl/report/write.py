@@ -15,6 +15,7 @@ from eacorl.codesign.sweep import FitnessGrid
 from eacorl.config.schema import ConfigError
 from eacorl.design.design_space import DesignSpace
 from eacorl.play.paths import filmstrip_path
+from eacorl.report.agreement import design_spread_section, success_section
 from eacorl.report.curves import fitness_figure, learning_figure
 from eacorl.report.designs import hardware_table, heatmap_figure, radar_figure
 from eacorl.report.runs import Run, best_run, by_method, find_runs, fitness_labels, method_label
@@ -59,6 +60,8 @@ def write_report(root: Path) -> Path:
     lines += ["## Final results", "", *_results_table(summaries, fitness_labels(started)), ""]
     lines += [compare_methods(summaries.get("ea-corl"), summaries.get("pt-ft")), ""]
     lines += ["## Statistics", "", *_statistics(list(summaries.values()), started, space, missing)]
+    lines += ["## Do the seeds agree?", "", *design_spread_section(list(summaries.values()), space)]
+    lines += success_section(list(summaries.values()))
     for method in ("ea-corl", "pt-ft"):
         if method not in groups:
             missing.append(f"no {method_label(method)} runs: `eacorl compare --methods ea-corl,pt-ft,fixed`")
@@ -88,6 +91,7 @@ def write_report(root: Path) -> Path:
     lines += ["## Specialist re-evaluation", "", *verify_section(runs, missing)]
     lines += ["## Fitness heat-maps", "", *_heatmaps(root, best, designs, figures, missing)]
     lines += ["## Actuator demand", "", *_demand(root, best, figures, missing)]
+    lines += _every_seed_speed(groups, missing)
     lines += ["## The best chin-up" if "chinup" in tasks else "## The best episode", ""]
     lines += _filmstrips(root, best, missing)
     return _finish(root, lines, missing)
@@ -224,6 +228,33 @@ def _demand(root: Path, best: dict[str, Run], figures: Path, missing: list[str])
             "",
         ]
     return [*lines, DEFINITION, ""] if lines else ["No actuator demand (see Missing).", ""]
+
+
+def _every_seed_speed(groups: dict[str, list[Run]], missing: list[str]) -> list[str]:
+    """Does every seed's best policy keep to its design's speed limits? One row per finished seed."""
+    from eacorl.play.demand import record_demand
+    from eacorl.report.demand import peak_speed_table
+
+    records = {}
+    for method, runs in groups.items():
+        for run in runs:
+            if run.generations_done < run.cfg.evolution.generations:
+                continue
+            try:
+                # The last record is of the best design (the original's alone where that is the best).
+                records[f"{method_label(method)} seed {run.seed}"] = record_demand(run.folder)[-1]
+            except ConfigError as err:
+                missing.append(f"no speed check of {method_label(method)} seed {run.seed}: {err}")
+    if not records:
+        return []
+    return [
+        "Every finished seed's best policy on its best design, the same start states as above: peak joint "
+        "speed of each group as a fraction of its design's speed limit, the share of the steps above the "
+        "limit and, in brackets, how many of those the drive brakes.",
+        "",
+        peak_speed_table(records),
+        "",
+    ]
 
 
 def _filmstrips(root: Path, best: dict[str, Run], missing: list[str]) -> list[str]:
