@@ -18,6 +18,7 @@ from eacorl.play.paths import filmstrip_path
 from eacorl.report.agreement import design_spread_section, success_section
 from eacorl.report.curves import fitness_figure, learning_figure
 from eacorl.report.designs import hardware_table, heatmap_figure, radar_figure
+from eacorl.report.pareto import pareto_section
 from eacorl.report.runs import Run, best_run, by_method, find_runs, fitness_labels, method_label
 from eacorl.report.stats import (
     MethodSummary,
@@ -88,6 +89,8 @@ def write_report(root: Path) -> Path:
         hardware_table(space, designs),
         "",
     ]
+    fronts = pareto_section(runs, figures, lambda path, alt: _image(root, path, alt))
+    lines += ["## Pareto fronts", "", *fronts] if fronts else []
     lines += ["## Specialist re-evaluation", "", *verify_section(runs, missing)]
     lines += ["## Fitness heat-maps", "", *_heatmaps(root, best, designs, figures, missing)]
     lines += ["## Actuator demand", "", *_demand(root, best, figures, missing)]
