@@ -23,7 +23,7 @@ an aten op that calls no counted op, the caching allocator's, a copy made by a t
 NumPy code does outside torch.
 
 The physics backend's own host boundary is left out: C MuJoCo is NumPy and C by nature, so the simulator's
-`step` and `set_state` are replaced by torch-only stubs (time advances, states are written), and what is
+`step` and `reset_where` are replaced by torch-only stubs (time advances, states are written), and what is
 measured is the env and the task around them. No GPU figure is measured here.
 """
 
@@ -58,8 +58,8 @@ _TO_HOST = {"cpu", "tolist"}
 _FROM_HOST = {"tensor", "as_tensor", "asarray", "from_numpy"}
 
 # The syncs each part of a step may make.
-# env.step: the finished envs' ids, which Simulator.set_state takes (eacorl/envs/simulator.py); none else.
-ENV_STEP = Counter({"aten::nonzero": 1})
+# env.step: none (finished envs are a mask, Simulator.reset_where; episode figures summed on the device).
+ENV_STEP = Counter()
 # The parts of rsl_rl's rollout step (OnPolicyRunner.learn) around it, not the env's code:
 RSL_RL_STEP = {
     # GaussianDistribution.sample -> torch.normal(mean, std), which checks std >= 0 on the host
@@ -68,9 +68,9 @@ RSL_RL_STEP = {
     # rewards and the dones
     "check_nan": Counter({"aten::_local_scalar_dense": 5}),
     "alg.process_env_step": Counter(),
-    # eacorl's EpisodeReturnLogger (rl/training_log.py): `self._return[ended]`, once an episode from a reset
-    # can have ended; rsl_rl's own Logger reads nothing without a log dir
-    "logger.process_env_step": Counter({"aten::nonzero": 1}),
+    # eacorl's EpisodeReturnLogger (rl/training_log.py) sums the ended returns on the device; rsl_rl's own
+    # Logger reads nothing without a log dir
+    "logger.process_env_step": Counter(),
 }
 
 
@@ -156,12 +156,12 @@ def _torch_only_physics(env: CodesignVecEnv) -> CodesignVecEnv:
     def step(control: torch.Tensor) -> None:
         sim.time += substeps
 
-    def set_state(env_ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
-        sim.qpos[env_ids] = qpos
-        sim.qvel[env_ids] = qvel
-        sim.time.index_fill_(0, env_ids, 0.0)
+    def reset_where(mask: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
+        sim.qpos.copy_(torch.where(mask[:, None], qpos, sim.qpos))
+        sim.qvel.copy_(torch.where(mask[:, None], qvel, sim.qvel))
+        sim.time.masked_fill_(mask, 0.0)
 
-    sim.step, sim.set_state = step, set_state
+    sim.step, sim.reset_where = step, reset_where
     return env
 
 

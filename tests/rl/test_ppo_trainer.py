@@ -44,6 +44,9 @@ class GearedReachEnv(VecEnv):
     def seed(self, seed: int) -> None:
         self.generator.manual_seed(seed)
 
+    def episode_log(self) -> dict[str, float]:
+        return {}
+
     def set_designs(self, designs: np.ndarray) -> None:
         designs = np.asarray(designs, dtype=np.float32)
         self.design_index = np.arange(self.num_envs) // (self.num_envs // len(designs))

@@ -86,12 +86,20 @@ class BatchedSim:
 
     def set_state(self, env_ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
         """Put environments env_ids in states (qpos, qvel) at time 0 and evaluate their sensors."""
-        ids = env_ids.numpy()
+        self._write_states(env_ids.numpy(), qpos.numpy(), qvel.numpy())
+
+    def reset_where(self, mask: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
+        """set_state of the environments where mask [N] holds, from states [N, ...] of every environment."""
+        # C MuJoCo runs on the host: the mask is read there, which costs nothing for a CPU tensor.
+        ids = np.flatnonzero(mask.numpy())
+        self._write_states(ids, qpos.numpy()[ids], qvel.numpy()[ids])
+
+    def _write_states(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         if len(ids) == 0:
             return
         state = np.zeros((len(ids), self.nstate))
-        state[:, self._qpos] = qpos.numpy()
-        state[:, self._qvel] = qvel.numpy()
+        state[:, self._qpos] = qpos
+        state[:, self._qvel] = qvel
         self.state[ids] = state
         # Sensors of a rollout step are evaluated before it integrates: one step from the new states gives
         # their exact values; the stepped state itself is thrown away.

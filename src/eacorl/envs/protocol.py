@@ -43,3 +43,8 @@ class CodesignEnv(Protocol):
     def seed(self, seed: int) -> None:
         """Reseed the reset noise."""
         ...
+
+    def episode_log(self) -> dict[str, float]:
+        """Mean episode figures (name -> value, TensorBoard tags) over the episodes that ended since the
+        last call; read once per PPO iteration, so that a step need not wait on the host for them."""
+        ...

@@ -44,6 +44,12 @@ class Simulator(Protocol):
         """Put environments env_ids in states (qpos, qvel) at time 0 and evaluate their sensors."""
         ...
 
+    def reset_where(self, mask: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
+        """Put the environments where mask [N] holds in states qpos [N, nq], qvel [N, nv] (the other rows
+        are not read) at time 0 and evaluate their sensors: set_state for the env step, whose finished
+        environments are a mask on the device; a device backend must not read it on the host."""
+        ...
+
     def step(self, control: torch.Tensor) -> None:
         """Hold the actuator control [N, nu] for `decimation` physics steps of every environment."""
         ...

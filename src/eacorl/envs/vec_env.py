@@ -3,10 +3,12 @@
 One policy step: actions -> position/velocity targets -> one PD control per joint, held for `decimation`
 physics substeps (the simulator applies and clips the PD torque at each) -> Frame -> rewards,
 terminations -> auto-reset of finished environments -> observations. All of it on batched torch tensors
-on the simulator's device: nothing of the state goes to the host on a step. The step's one host sync is the
-finished environments' indices, which the Simulator protocol's set_state takes to reset them (as Isaac Lab
-and mjlab find theirs); the rest of the step, the task's functions included, never waits on the host
-(tests/envs/test_host_sync.py).
+on the simulator's device: nothing of the state goes to the host on a step, and the step never waits on
+the host (tests/envs/test_host_sync.py). Finished environments are a mask, never a list of indices (Isaac
+Lab and mjlab take theirs with `nonzero`, a sync): each step draws a start state for every environment and
+writes it where the mask holds (Simulator.reset_where). The episode figures of extras["log"] of rsl_rl's
+habit are means over the environments that finished, which a step cannot know without a sync; they are
+summed on the device instead and read once per PPO iteration (episode_log).
 
 A simulation that blows up (non-finite state, or MuJoCo resetting the data after a bad acceleration, seen as
 the time jumping back) terminates that environment with zero reward, is reset and is counted in
@@ -115,6 +117,8 @@ class CodesignVecEnv(VecEnv):
         }
         self._episode_success = torch.zeros(n, dtype=torch.bool, device=device)
         self._episode_max: dict[str, torch.Tensor] = {}
+        self._ended_sums: dict[str, torch.Tensor] = {}  # episode_log's: figures summed over ended episodes
+        self._ended_count = torch.zeros((), dtype=sim.dtype, device=device)
         self.set_penalty_ramp(0, 0)
         self.set_designs(sim.designs)
 
@@ -163,7 +167,7 @@ class CodesignVecEnv(VecEnv):
 
     @torch.inference_mode()
     def reset(self) -> TensorDict:
-        self._reset(torch.arange(self.num_envs, device=self.device))
+        self._reset_where(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
         self._obs = self._observations(self._frame())
         return self._obs
 
@@ -233,38 +237,57 @@ class CodesignVecEnv(VecEnv):
             "episode_metrics": {name: maxima.float() for name, maxima in self._episode_max.items()},
             "log": log,
         }
-        done_ids = dones.nonzero().squeeze(1)  # the host sync: Simulator.set_state resets by ids
-        if len(done_ids):
-            for name, sums in self._episode_sums.items():
-                log[f"Episode_Reward/{name}"] = sums[done_ids].mean()
-            log["Episode_Metric/success_rate"] = self._episode_success[done_ids].float().mean()
-            for name, maxima in self._episode_max.items():
-                log[f"Episode_Metric/{name}_max"] = maxima[done_ids].mean()
-            log["Episode_Termination/terminated"] = terminated[done_ids].float().mean()
-            log["Episode_Termination/time_out"] = time_outs[done_ids].float().mean()
-            self._reset(done_ids)
-            frame = self._frame()
-        self._obs = self._observations(frame)
+        self._log_ended(dones, terminated, time_outs)
+        self._reset_where(dones)
+        self._obs = self._observations(self._frame())
         return self._obs, reward.float(), dones, extras
 
-    def _reset(self, env_ids: torch.Tensor) -> None:
-        designs = ResetDesigns(self._design_factors[env_ids], self._home_lowest_z[env_ids])
-        qpos, qvel = self.task.reset_state(self._generator, len(env_ids), designs)
-        self.sim.set_state(env_ids, qpos, qvel)
-        # index_fill_, not `buf[env_ids] = 0.0`: that makes the number a CPU tensor, which a GPU then copies
-        # to the device, waiting for it.
-        self._actions.index_fill_(0, env_ids, 0.0)
-        self._prev_actions.index_fill_(0, env_ids, 0.0)
+    def _log_ended(self, dones: torch.Tensor, terminated: torch.Tensor, time_outs: torch.Tensor) -> None:
+        """Add the finished episodes' figures to the sums that episode_log reads."""
+        ended = dones.to(self.sim.dtype)
+        figures = {f"Episode_Reward/{name}": sums for name, sums in self._episode_sums.items()}
+        figures["Episode_Metric/success_rate"] = self._episode_success
+        figures.update({f"Episode_Metric/{name}_max": m for name, m in self._episode_max.items()})
+        figures["Episode_Termination/terminated"] = terminated
+        figures["Episode_Termination/time_out"] = time_outs
+        for name, values in figures.items():
+            zero = torch.zeros((), dtype=self.sim.dtype, device=self.device)
+            total = self._ended_sums.setdefault(name, zero)
+            # where, not a product: a running env's maximum may still be -inf, and -inf * 0 is NaN.
+            total += torch.where(dones, values.to(self.sim.dtype), 0.0).sum()
+        self._ended_count += ended.sum()
+
+    @torch.inference_mode()
+    def episode_log(self) -> dict[str, float]:
+        """The mean of each episode figure (Episode_Reward/<term>, Episode_Metric/..., Episode_Termination/
+        ...) over the episodes that ended since the last call, and start anew; {} when none ended. Reads the
+        host: once per PPO iteration, not per step."""
+        count = int(self._ended_count.item())
+        log = {name: float(total.item()) / count for name, total in self._ended_sums.items()} if count else {}
+        for total in self._ended_sums.values():
+            total.zero_()
+        self._ended_count.zero_()
+        return log
+
+    def _reset_where(self, mask: torch.Tensor) -> None:
+        """Start new episodes where mask [N] holds: every env's start state is drawn, the masked ones kept."""
+        designs = ResetDesigns(self._design_factors, self._home_lowest_z)
+        qpos, qvel = self.task.reset_state(self._generator, self.num_envs, designs)
+        self.sim.reset_where(mask, qpos, qvel)
+        rows = mask[:, None]
+        # masked_fill_ with a number and where: neither reads the mask on the host.
+        self._actions.masked_fill_(rows, 0.0)
+        self._prev_actions.masked_fill_(rows, 0.0)
         # Targets at the start pose, so that the first frame's PD torque is zero.
-        self._q_target[env_ids] = qpos[:, self._qpos_adr]
-        self._qd_target.index_fill_(0, env_ids, 0.0)
-        self._qd_prev[env_ids] = qvel[:, self._dof_adr]
-        self.episode_length_buf.index_fill_(0, env_ids, 0)
+        self._q_target = torch.where(rows, qpos[:, self._qpos_adr], self._q_target)
+        self._qd_target.masked_fill_(rows, 0.0)
+        self._qd_prev = torch.where(rows, qvel[:, self._dof_adr], self._qd_prev)
+        self.episode_length_buf.masked_fill_(mask, 0)
         for sums in self._episode_sums.values():
-            sums.index_fill_(0, env_ids, 0.0)
-        self._episode_success.index_fill_(0, env_ids, False)
+            sums.masked_fill_(mask, 0.0)
+        self._episode_success.masked_fill_(mask, False)
         for maxima in self._episode_max.values():
-            maxima.index_fill_(0, env_ids, -math.inf)
+            maxima.masked_fill_(mask, -math.inf)
 
     def _frame(self) -> Frame:
         sim = self.sim

@@ -450,6 +450,15 @@ class WarpSim:
         self._qvel_in_t[env_ids] = qvel.to(self.dtype)
         self._run(self._reset_graph, self._reset)
 
+    def reset_where(self, mask: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
+        """set_state of the worlds where mask [N] holds, from states [N, ...] of every world, without
+        reading the mask on the host: the reset runs at every call, a forward pass of every world, and
+        writes only the masked ones (at thousands of worlds some world ends at nearly every step anyway)."""
+        self._reset_mask.copy_(mask)
+        self._qpos_in_t.copy_(qpos)
+        self._qvel_in_t.copy_(qvel)
+        self._run(self._reset_graph, self._reset)
+
     def step(self, control: torch.Tensor) -> None:
         """Hold control [N, nu] for `decimation` physics steps of every environment."""
         self._ctrl.copy_(control)

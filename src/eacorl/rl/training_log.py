@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -24,14 +25,17 @@ class EpisodeReturnLogger(Logger):
     short by a random amount, and so is its return: counted, they drew a saw-tooth at every design change
     that was logging, not the policy. An episode counts once more than one full episode length has passed
     since the run started: by then every such first episode has ended, and an episode that ends then
-    started from a reset, whether it timed out or failed early.
+    started from a reset, whether it timed out or failed early. Per step, the returns are summed on the
+    device (no host sync); the iteration's log reads them, and the env's episode figures (episode_log).
     """
 
     def __init__(self, *args: Any, max_episode_length: int, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self.max_episode_length = max_episode_length
         self._return = torch.zeros(self.num_envs, device=self.device)
-        self._ended: list[torch.Tensor] = []
+        self._ended_return = torch.zeros((), device=self.device)  # sum over the iteration's ended episodes
+        self._ended_count = torch.zeros((), device=self.device)
+        self.episode_log: Callable[[], dict[str, float]] = dict
         self._steps = 0  # env steps since the run started
         self.iteration_rewards: list[float] = []
         self.print_every = 0
@@ -54,6 +58,7 @@ class EpisodeReturnLogger(Logger):
             max_episode_length=int(torch.as_tensor(env.max_episode_length).max()),
         )
         logger.print_every = print_every
+        logger.episode_log = env.episode_log
         # rsl_rl stores the git state of the code with the logs; of rsl_rl itself by default, which is an
         # installed package (no repository: a warning at every train() call). Keep eacorl's, where it is one.
         source = Path(__file__).resolve().parents[1] / "__init__.py"  # eacorl's own, without importing it
@@ -67,7 +72,8 @@ class EpisodeReturnLogger(Logger):
         self._return.zero_()
         self.cur_reward_sum.zero_()
         self.cur_episode_length.zero_()
-        self._ended.clear()
+        self._ended_return.zero_()
+        self._ended_count.zero_()
         self._steps = 0
         self.iteration_rewards = []
 
@@ -88,17 +94,22 @@ class EpisodeReturnLogger(Logger):
         self._steps += 1
         ended = dones > 0
         if self._steps > self.max_episode_length:
-            self._ended.append(self._return[ended])  # boolean indexing copies
-        self._return[ended] = 0.0
+            self._ended_return += torch.where(ended, self._return, 0.0).sum()
+            self._ended_count += ended.sum()
+        self._return.masked_fill_(ended, 0.0)
 
     def log(self, *args: Any, **kwargs: Any) -> None:
         # rsl_rl prints a block of ~30 lines per iteration; the co-design console prints one line per
         # `print_every` iterations instead (TensorBoard still gets everything).
+        episodes = self.episode_log()  # read every iteration: it starts the env's sums anew
+        if self.writer is not None and episodes:
+            self.ep_extras.append({name: torch.tensor(value) for name, value in episodes.items()})
         with contextlib.redirect_stdout(io.StringIO()):
             super().log(*args, **kwargs)
-        ended = torch.cat(self._ended) if self._ended else self._return[:0]
-        self.iteration_rewards.append(ended.mean().item() if ended.numel() else float("nan"))
-        self._ended.clear()
+        count = int(self._ended_count.item())
+        self.iteration_rewards.append(self._ended_return.item() / count if count else float("nan"))
+        self._ended_return.zero_()
+        self._ended_count.zero_()
         done = len(self.iteration_rewards)
         if self.print_every and (done % self.print_every == 0 or kwargs["it"] + 1 == kwargs["total_it"]):
             seconds = kwargs["collect_time"] + kwargs["learn_time"]

@@ -32,15 +32,18 @@ def test_vec_env_contract(chinup_env: Build) -> None:
         assert extras["episode_success"].shape == (4,)
         assert dones.any().item() == (t == 9)
     assert extras["time_outs"].all() and dones.all()
-    log = extras["log"]
+    assert "Metrics/nan_resets" in extras["log"]
+    log = env.episode_log()  # the 4 episodes that just timed out
     assert {
         "Episode_Reward/chin_up",
         "Episode_Reward/joint_torque_limit",
         "Episode_Metric/success_rate",
         "Episode_Metric/head_above_bar_max",
-        "Metrics/nan_resets",
+        "Episode_Termination/time_out",
     } <= set(log)
     assert log["Episode_Reward/chin_up"] > 0 and log["Episode_Metric/head_above_bar_max"] < 0
+    assert log["Episode_Termination/time_out"] == 1.0 and log["Episode_Termination/terminated"] == 0.0
+    assert env.episode_log() == {}  # read once: the sums start anew
     assert (env.episode_length_buf == 0).all()  # auto-reset
 
 
