@@ -6,8 +6,10 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
+from matplotlib import image
 from tiny_runs import ONE_GENERATION
 
 from eacorl.benchmark.runner import plan_task, run_benchmark
@@ -16,6 +18,7 @@ from eacorl.cli.main import main
 from eacorl.codesign.run_store import RunStore
 from eacorl.compare.jobs import run_job
 from eacorl.config import load_config, resolve_task
+from eacorl.report.runs import find_runs
 
 TINY_SUITE = {
     "methods": ["ea-corl", "fixed"],
@@ -51,6 +54,20 @@ def test_suite_runs_resumes_and_reports(tmp_path: Path, capsys: pytest.CaptureFi
     assert {s.folder: RunStore(s.folder).best_path.stat().st_mtime_ns for s in kept} == stamps
     assert RunStore(lost.folder).completed_generations() == 1
     assert result.reports == {"gearlift": out / "gearlift" / "report.md"}
+
+    # The suite's summary: the figure, and each task's statistics as its own report gives them.
+    summary = result.summary.read_text()
+    assert result.summary == out / "summary.md" and "](gearlift/report.md)" in summary
+    png = image.imread(out / "figures" / "suite.png")
+    assert png.shape[0] > 300 and png[..., :3].std() > 0.05
+    report = (out / "gearlift" / "report.md").read_text()
+    rows = [line for line in summary.splitlines() if line.startswith(("| EA-CoRL |", "| fixed"))]
+    assert len(rows) == 2 and all(row in report for row in rows)
+    runs = find_runs(out / "gearlift")
+    medians = {m: np.median([r.best_fitness for r in runs if r.method == m]) for m in ("ea-corl", "fixed")}
+    lowest = min(medians, key=medians.get)
+    label = {"ea-corl": "EA-CoRL", "fixed": "fixed (original design)"}[lowest]
+    assert f"gearlift: {label} ({medians[lowest]:.3f})" in summary
 
 
 BAD_SUITES = {

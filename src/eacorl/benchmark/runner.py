@@ -3,8 +3,8 @@
 Each task is planned exactly as `eacorl compare` plans it, so DIR/<name> is a comparison folder (`eacorl
 report DIR/<name>` reads it, `eacorl compare` continues it). All tasks' unfinished runs go to the job runner
 together, so that the cores stay busy across tasks; then each task's comparison is run, which finds its runs
-finished and adds the sweeps, filmstrips and report. Statuses are read from the folders, so a killed
-benchmark continues where it was and never repeats a finished run.
+finished and adds the sweeps, filmstrips and report; last, DIR/summary.md over all tasks. Statuses are read
+from the folders, so a killed benchmark continues where it was and never repeats a finished run.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from eacorl.benchmark.suite import SuiteTask
+from eacorl.benchmark.summary import write_summary
 from eacorl.compare.jobs import run_job, run_jobs_packed
 from eacorl.compare.pipeline import run_compare
 from eacorl.compare.plan import RunSpec, Status, plan_runs, run_status
@@ -25,6 +26,7 @@ from eacorl.config.schema import ConfigError
 class BenchmarkResult:
     statuses: dict[Path, Status]  # what each run needed when the benchmark began
     reports: dict[str, Path]  # task name -> its report.md
+    summary: Path  # DIR/summary.md over all tasks (eacorl.benchmark.summary)
 
 
 def plan_task(entry: SuiteTask, out: Path) -> list[RunSpec]:
@@ -66,4 +68,6 @@ def run_benchmark(
         print(f"benchmark: {name}: sweeps and report", flush=True)
         result = run_compare(specs, out / name, ray_address, sweep_resolution, filmstrips)
         reports[name] = result.report
-    return BenchmarkResult(statuses, reports)
+    summary = write_summary(out, list(plans))
+    print(f"benchmark: summary of every task: {summary}", flush=True)
+    return BenchmarkResult(statuses, reports, summary)

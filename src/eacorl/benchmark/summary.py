@@ -1,0 +1,90 @@
+"""A suite's summary: DIR/summary.md and DIR/figures/suite.png over every task's comparison folder.
+
+One panel per task, methods side by side: each seed's J* (the co-design's own fitness of its best design),
+their median, and, where `eacorl verify` trained specialists for a seed's best design, the specialist's
+fitness beside it. Per task, the statistics of its report (eacorl.report.stats: medians and quartiles,
+distance to the known optimum, every pair of methods with Holm-corrected Mann-Whitney tests and effect
+sizes), and a link to the task's own report.md.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from eacorl.config.schema import ConfigError
+from eacorl.report.runs import by_method, find_runs, method_color, method_label
+from eacorl.report.stats import MethodSummary, known_optimum, statistics_section, summarise
+
+
+def task_summaries(folder: Path) -> tuple[list[MethodSummary], list[str]]:
+    """The per-method summaries of one task's comparison folder, and its statistics section."""
+    runs = [r for r in find_runs(folder) if r.table]
+    groups = by_method(runs)
+    summaries = [summarise(m, rs) for m, rs in groups.items()]
+    try:
+        optimum = known_optimum(runs)
+    except ConfigError:
+        optimum = None
+    return summaries, statistics_section(summaries, runs[0].space, optimum)
+
+
+def suite_figure(tasks: dict[str, list[MethodSummary]], path: Path) -> Path:
+    """One panel per task: each method's J* per seed (dots), their median (bar), the specialists' (rings)."""
+    fig = Figure(figsize=(4.2 * len(tasks) + 0.6, 4.4), layout="constrained")
+    axes = fig.subplots(1, len(tasks), squeeze=False)[0]
+    jitter = np.random.default_rng(0)  # fixed, so that the same folders draw the same figure
+    for ax, (name, summaries) in zip(axes, tasks.items(), strict=True):
+        for x, s in enumerate(summaries):
+            color = method_color(s.method)
+            offsets = jitter.uniform(-0.12, 0.12, s.seeds)
+            ax.scatter(x - 0.15 + offsets, s.best_fitness, s=18, color=color, alpha=0.8)
+            ax.hlines(np.median(s.best_fitness), x - 0.35, x + 0.05, color=color, linewidth=2.5)
+            specialist = s.specialist_fitness
+            if specialist is not None and np.isfinite(specialist).any():
+                ax.scatter(
+                    x + 0.2 + offsets, specialist, s=24, facecolors="none", edgecolors=color, linewidths=1.2
+                )
+        ax.set_xticks(range(len(summaries)), [s.label for s in summaries], rotation=20, ha="right")
+        ax.set_title(name)
+        ax.set_ylabel("J* of each seed (lower is better)")
+        ax.grid(alpha=0.3, axis="y")
+    fig.suptitle("Each seed's J* (dots, bar: median); rings: its best design's specialist, where verified")
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def write_summary(out: Path, names: list[str]) -> Path:
+    """out/summary.md and out/figures/suite.png for the tasks `names` (their folders out/<name>)."""
+    tasks, sections = {}, []
+    for name in names:
+        folder = out / name
+        if not any(r.table for r in find_runs(folder)):
+            sections += [f"## {name}", "", "No run has finished a generation yet.", ""]
+            continue
+        summaries, statistics = task_summaries(folder)
+        tasks[name] = summaries
+        report = Path(os.path.relpath(folder / "report.md", out)).as_posix()
+        sections += [f"## {name}", "", f"Its report: [{report}]({report}).", "", *statistics]
+    lines = [f"# Benchmark: {', '.join(names)}", ""]
+    if tasks:
+        figures = out / "figures"
+        figures.mkdir(exist_ok=True)
+        figure = suite_figure(tasks, figures / "suite.png")
+        lines += [f"![J* per task and method]({Path(os.path.relpath(figure, out)).as_posix()})", ""]
+        lines += [_winners(tasks), ""]
+    path = out / "summary.md"
+    path.write_text("\n".join([*lines, *sections]) + "\n")
+    return path
+
+
+def _winners(tasks: dict[str, list[MethodSummary]]) -> str:
+    """One line per task: the method with the lowest median J*."""
+    best = []
+    for name, summaries in tasks.items():
+        lowest = min(summaries, key=lambda s: np.median(s.best_fitness))
+        best.append(f"{name}: {method_label(lowest.method)} ({np.median(lowest.best_fitness):.3f})")
+    return "Lowest median J* (whether it is significant: each task's pairs below): " + "; ".join(best) + "."
