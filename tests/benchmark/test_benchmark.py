@@ -3,6 +3,7 @@ report per task; bad suites are one-line errors; the shipped suites plan."""
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -41,6 +42,7 @@ def test_suite_runs_resumes_and_reports(tmp_path: Path, capsys: pytest.CaptureFi
     printed = capsys.readouterr().out
     assert "benchmark: gearlift: 4 runs: 0 finished, 0 to resume, 4 to start" in printed
     assert "(4/4, " in printed and "min left)" in printed
+    assert len(re.findall(r"benchmark: done gearlift \S+ seed \d in \d+ s \(", printed)) == 4
     specs = plan_task(load_suite(suite).tasks[0], out)
     assert all(RunStore(s.folder).completed_generations() == 1 for s in specs)
     assert (out / "gearlift" / "report.md").is_file()

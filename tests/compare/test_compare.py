@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -107,7 +108,7 @@ def test_resources_declared_to_ray() -> None:
     assert jobs.ray_num_cpus(0, largest_node_cpus=16.0) == 16.0
 
 
-def test_compare_on_a_local_ray(tmp_path: Path) -> None:
+def test_compare_on_a_local_ray(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     ray = pytest.importorskip("ray")
     ray.init(num_cpus=2, include_dashboard=False)
     try:
@@ -117,6 +118,8 @@ def test_compare_on_a_local_ray(tmp_path: Path) -> None:
         assert set(result.statuses.values()) == {"start"}
         assert RunStore(specs[0].folder).completed_generations() == 2
         assert (result.best_runs["ea-corl"] / "sweeps" / "left__right.npz").exists()
+        # Each finished job's own wall time, measured on its Ray worker.
+        assert re.search(r"compare: done ea-corl seed 0 in \d+ s \(1/1, ", capsys.readouterr().out)
         assert ray.is_initialized()  # a Ray the caller started is left running
     finally:
         ray.shutdown()

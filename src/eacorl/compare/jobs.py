@@ -110,9 +110,9 @@ def _run_on_ray(jobs: list[Job], address: str, prefix: str) -> list[Any]:
     try:
         largest_node_cpus = max(node["Resources"].get("CPU", 0.0) for node in ray.nodes() if node["Alive"])
         refs = {
-            ray.remote(job.fn)
+            ray.remote(timed)
             .options(num_cpus=ray_num_cpus(job.threads, largest_node_cpus), num_gpus=job.num_gpus)
-            .remote(*job.args): n
+            .remote(job.fn, *job.args): n
             for n, job in enumerate(jobs)
         }
         results: list[Any] = [None] * len(jobs)
@@ -123,13 +123,15 @@ def _run_on_ray(jobs: list[Job], address: str, prefix: str) -> list[Any]:
             done, pending = ray.wait(pending, num_returns=1)
             n = refs[done[0]]
             # One failed run must not cost the others: collect every failure and report them together.
+            took = None
             try:
-                results[n] = ray.get(done[0])
+                results[n], took = ray.get(done[0])
                 outcome = "done"
             except ray.exceptions.RayError as err:
                 failed.append(f"{jobs[n].label}: {err}")
                 outcome = "FAILED"
-            print_finished(prefix, outcome, jobs[n].label, len(jobs) - len(pending), len(jobs), started)
+            finished = len(jobs) - len(pending)
+            print_finished(prefix, outcome, jobs[n].label, finished, len(jobs), started, took)
         if failed:
             raise RuntimeError("Ray jobs failed:\n" + "\n".join(failed))
         return results
@@ -138,12 +140,23 @@ def _run_on_ray(jobs: list[Job], address: str, prefix: str) -> list[Any]:
             ray.shutdown()
 
 
-def print_finished(prefix: str, outcome: str, label: str, finished: int, total: int, started: float) -> None:
-    """One progress line of a finished job, with the time left at the mean pace of the jobs so far."""
+def timed(fn: Callable[..., Any], *args: Any) -> tuple[Any, float]:
+    """fn(*args) and the seconds it ran, measured where it runs (a worker process, a Ray node)."""
+    started = time.monotonic()
+    return fn(*args), time.monotonic() - started
+
+
+def print_finished(
+    prefix: str, outcome: str, label: str, finished: int, total: int, started: float, took: float | None
+) -> None:
+    """One progress line of a finished job (its own wall time where known), with the time left at the mean
+    pace of the jobs so far."""
     elapsed = time.monotonic() - started
     left = elapsed / finished * (total - finished)
+    own = f" in {took:.0f} s" if took is not None else ""
     print(
-        f"{prefix}: {outcome} {label} ({finished}/{total}, {elapsed:.0f} s, about {left / 60:.0f} min left)",
+        f"{prefix}: {outcome} {label}{own} ({finished}/{total}, {elapsed:.0f} s in all, about "
+        f"{left / 60:.0f} min left)",
         flush=True,
     )
 
@@ -172,20 +185,21 @@ def run_jobs_packed(
             while queue and busy + _cores_of(jobs[queue[0]], cores) <= cores:
                 n = queue.pop(0)
                 print(f"{prefix}: start {jobs[n].label}", flush=True)
-                running[pool.submit(jobs[n].fn, *jobs[n].args)] = n
+                running[pool.submit(timed, jobs[n].fn, *jobs[n].args)] = n
                 busy += _cores_of(jobs[n], cores)
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for future in done:
                 n = running.pop(future)
                 # One failed run must not cost the others: collect every failure and report them together.
+                took = None
                 try:
-                    results[n] = future.result()
+                    results[n], took = future.result()
                     outcome = "done"
                 except Exception as err:  # a worker's error of any kind, reported below
                     failed.append(f"{jobs[n].label}: {err}")
                     outcome = "FAILED"
                 finished = len(jobs) - len(queue) - len(running)
-                print_finished(prefix, outcome, jobs[n].label, finished, len(jobs), started)
+                print_finished(prefix, outcome, jobs[n].label, finished, len(jobs), started, took)
     if failed:
         raise RuntimeError("jobs failed:\n" + "\n".join(failed))
     return results
