@@ -20,8 +20,9 @@ from eacorl.report.runs import by_method, find_runs, method_color, method_label
 from eacorl.report.stats import MethodSummary, known_optimum, statistics_section, summarise
 
 
-def task_summaries(folder: Path) -> tuple[list[MethodSummary], list[str]]:
-    """The per-method summaries of one task's comparison folder, and its statistics section."""
+def task_summaries(folder: Path) -> tuple[list[MethodSummary], list[str], float | None]:
+    """The per-method summaries of one task's comparison folder, its statistics section, and the fitness
+    of the task's known optimum where it compares with the runs' J* (None: no oracle)."""
     runs = [r for r in find_runs(folder) if r.table]
     groups = by_method(runs)
     summaries = [summarise(m, rs) for m, rs in groups.items()]
@@ -29,11 +30,13 @@ def task_summaries(folder: Path) -> tuple[list[MethodSummary], list[str]]:
         optimum = known_optimum(runs)
     except ConfigError:
         optimum = None
-    return summaries, statistics_section(summaries, runs[0].space, optimum)
+    fitness = optimum.fitness if optimum is not None else None
+    return summaries, statistics_section(summaries, runs[0].space, optimum), fitness
 
 
-def suite_figure(tasks: dict[str, list[MethodSummary]], path: Path) -> Path:
-    """One panel per task: each method's J* per seed (dots), their median (bar), the specialists' (rings)."""
+def suite_figure(tasks: dict[str, list[MethodSummary]], optima: dict[str, float | None], path: Path) -> Path:
+    """One panel per task: each method's J* per seed (dots), their median (bar), the specialists' (rings),
+    and the known optimum's fitness (a dashed line) where the task has one."""
     fig = Figure(figsize=(4.2 * len(tasks) + 0.6, 4.4), layout="constrained")
     axes = fig.subplots(1, len(tasks), squeeze=False)[0]
     jitter = np.random.default_rng(0)  # fixed, so that the same folders draw the same figure
@@ -48,6 +51,9 @@ def suite_figure(tasks: dict[str, list[MethodSummary]], path: Path) -> Path:
                 ax.scatter(
                     x + 0.2 + offsets, specialist, s=24, facecolors="none", edgecolors=color, linewidths=1.2
                 )
+        if optima.get(name) is not None:
+            ax.axhline(optima[name], color="black", linestyle="--", linewidth=1.0, label="known optimum")
+            ax.legend(fontsize=8)
         ax.set_xticks(range(len(summaries)), [s.label for s in summaries], rotation=20, ha="right")
         ax.set_title(name)
         ax.set_ylabel("J* of each seed (lower is better)")
@@ -59,13 +65,13 @@ def suite_figure(tasks: dict[str, list[MethodSummary]], path: Path) -> Path:
 
 def write_summary(out: Path, names: list[str]) -> Path:
     """out/summary.md and out/figures/suite.png for the tasks `names` (their folders out/<name>)."""
-    tasks, sections = {}, []
+    tasks, optima, sections = {}, {}, []
     for name in names:
         folder = out / name
         if not any(r.table for r in find_runs(folder)):
             sections += [f"## {name}", "", "No run has finished a generation yet.", ""]
             continue
-        summaries, statistics = task_summaries(folder)
+        summaries, statistics, optima[name] = task_summaries(folder)
         tasks[name] = summaries
         report = Path(os.path.relpath(folder / "report.md", out)).as_posix()
         sections += [f"## {name}", "", f"Its report: [{report}]({report}).", "", *statistics]
@@ -73,7 +79,7 @@ def write_summary(out: Path, names: list[str]) -> Path:
     if tasks:
         figures = out / "figures"
         figures.mkdir(exist_ok=True)
-        figure = suite_figure(tasks, figures / "suite.png")
+        figure = suite_figure(tasks, optima, figures / "suite.png")
         lines += [f"![J* per task and method]({Path(os.path.relpath(figure, out)).as_posix()})", ""]
         lines += [_winners(tasks), ""]
     path = out / "summary.md"
