@@ -2,10 +2,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from catalog_maps import gearlift_catalog
 
 from eacorl.codesign import Policy
 from eacorl.codesign.sweep import FitnessGrid, parse_pairs, sweep_grid
+from eacorl.design import load_design_map
 from eacorl.design.design_space import DesignError, DesignGroup, DesignSpace
+from eacorl.rl.types import Evaluation
 
 
 @pytest.fixture
@@ -60,3 +63,27 @@ def test_parse_pairs(space):
         parse_pairs(space, "leg,knee")
     with pytest.raises(DesignError, match="two different groups"):
         parse_pairs(space, "leg,leg")
+
+
+class _TwoGroupBowl:
+    """evaluate() of a trainer: reward -|d - (1.6, 2.8)|^2 of each design, the designs recorded."""
+
+    def __init__(self) -> None:
+        self.evaluated: list[np.ndarray] = []
+
+    def evaluate(self, policy: Policy, designs: np.ndarray, seed: int) -> Evaluation:
+        self.evaluated.append(designs.copy())
+        reward = -np.sum((designs - np.array([1.6, 2.8])) ** 2, axis=1)
+        return Evaluation(reward, np.zeros(len(designs)), env_steps=len(designs))
+
+
+def test_a_catalog_group_is_swept_over_its_parts(tmp_path):
+    space = load_design_map(str(gearlift_catalog(tmp_path, ratios=(50, 80, 140)))).space
+    trainer = _TwoGroupBowl()
+    grid = sweep_grid(trainer, Policy({}), space, np.array([1.6, 1.0]), ("left", "right"), 7, 4, 0)
+    # Its parts' factors 1, 1.6, 2.8 on each axis, not 7 factors between the bounds; every design a part.
+    np.testing.assert_allclose(grid.axes[0], [1.0, 1.6, 2.8])
+    np.testing.assert_allclose(grid.axes[1], [1.0, 1.6, 2.8])
+    assert set(np.round(np.concatenate(trainer.evaluated).ravel(), 9)) == {1.0, 1.6, 2.8}
+    a, b = np.unravel_index(np.argmin(grid.fitness), grid.fitness.shape)
+    assert (grid.axes[0][a], grid.axes[1][b]) == (1.6, 2.8) and grid.fitness[a, b] == 0.0

@@ -4,7 +4,8 @@ This is what the report's heat-maps draw, and an independent check of what CMA-E
 evaluated with the same `evaluate` as the co-design loops, a population-sized batch of designs at a time,
 so it runs on the environments the run was trained with. Its fitness is minus the mean return (the
 `mean-return` definition) whatever codesign.fitness ranked the run's designs, and its success is kept
-beside it: a map of a thresholded success offset would show two plateaus and hide the return.
+beside it: a map of a thresholded success offset would show two plateaus and hide the return. A group with
+a catalog is swept over its parts, the designs that exist.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from eacorl.design.design_space import DesignError, DesignSpace
+from eacorl.design.design_space import DesignError, DesignGroup, DesignSpace
 from eacorl.rl.types import Policy, PolicyTrainer
 from eacorl.utils.atomic import atomic_write
 
@@ -88,7 +89,7 @@ def sweep_grid(
         raise DesignError(f"a grid needs at least 2 points per axis, got {resolution}")
     base_design = np.asarray(base_design, dtype=float)
     i, j = space.names.index(groups[0]), space.names.index(groups[1])
-    axes = tuple(grid_axis(space.lower[k], space.upper[k], resolution, base_design[k]) for k in (i, j))
+    axes = tuple(group_axis(space.groups[k], resolution, base_design[k]) for k in (i, j))
     designs = np.tile(base_design, (len(axes[0]) * len(axes[1]), 1))
     designs[:, i] = np.repeat(axes[0], len(axes[1]))
     designs[:, j] = np.tile(axes[1], len(axes[0]))
@@ -103,6 +104,17 @@ def sweep_grid(
         success[start : start + len(chunk)] = evaluation.success[: len(chunk)]
     shape = (len(axes[0]), len(axes[1]))
     return FitnessGrid(groups, axes, fitness.reshape(shape), success.reshape(shape), base_design, resolution)
+
+
+def group_axis(group: DesignGroup, resolution: int, through: float) -> np.ndarray:
+    """A group's grid: the factors of its catalog's parts where it has one (the designs that exist), else
+    grid_axis over its bounds; through `through` in both (the robot as built may be no part)."""
+    if not group.catalog_factors:
+        return grid_axis(group.lower, group.upper, resolution, through)
+    parts = np.array(group.catalog_factors)
+    return (
+        parts if np.isclose(parts, through, rtol=1e-9, atol=0.0).any() else np.sort(np.append(parts, through))
+    )
 
 
 def grid_axis(lower: float, upper: float, resolution: int, through: float) -> np.ndarray:

@@ -178,19 +178,25 @@ def _heatmaps(
 def grid_resolution(method: str, grids: list[FitnessGrid], space: DesignSpace, designs: dict) -> str:
     """The maps' grid in words, and which marked designs share a cell (their values are then one)."""
     label = method_label(method)
-    widths = [
-        f"{(space.upper[k] - space.lower[k]) / (grids[0].resolution - 1):.3g}" for k in range(space.dim)
-    ]
-    steps = (
-        widths[0]
-        if len(set(widths)) == 1
-        else ", ".join(f"{w} ({n})" for w, n in zip(widths, space.names, strict=True))
-    )
-    text = (
-        f"Grid of {label}'s maps: {grids[0].resolution} evenly spaced factors per group over its bounds "
-        f"(steps of {steps}), plus its best design's own factor, so the cell under {label}'s own marker "
-        "holds that design's fitness."
-    )
+    continuous = [k for k, g in enumerate(space.groups) if not g.catalog_factors]
+    parts = [g for g in space.groups if g.catalog_factors]
+    described = []
+    if continuous:
+        widths = [f"{(space.upper[k] - space.lower[k]) / (grids[0].resolution - 1):.3g}" for k in continuous]
+        steps = (
+            widths[0]
+            if len(set(widths)) == 1
+            else ", ".join(f"{w} ({space.names[k]})" for w, k in zip(widths, continuous, strict=True))
+        )
+        described.append(
+            f"{grids[0].resolution} evenly spaced factors per group over its bounds (steps of {steps}), "
+            f"plus its best design's own factor, so the cell under {label}'s own marker holds that design's "
+            "fitness"
+        )
+    if parts:
+        listed = [f"{g.name} ({', '.join(f'{f:g}' for f in g.catalog_factors)})" for g in parts]
+        described.append("the factors of its catalog's parts in " + ", ".join(listed))
+    text = f"Grid of {label}'s maps: {'; '.join(described)}."
     shared = []
     for grid in grids:
         i, j = (space.names.index(n) for n in grid.groups)
