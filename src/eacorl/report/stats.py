@@ -391,4 +391,7 @@ def compare_methods(a: MethodSummary | None, b: MethodSummary | None) -> str:
     else:
         verdict = "no significant difference at the 5 % level"
     medians = f"medians {np.median(x):.3f}, {np.median(y):.3f}"
-    return head + f"U = {result.statistic:.1f}, p = {p:.3g}: {verdict} ({medians})."
+    return head + (
+        f"U = {result.statistic:.1f}, p = {p:.3g}: {verdict} ({medians}); this pair's p alone, uncorrected "
+        "(Statistics: every pair, Holm-corrected)."
+    )
