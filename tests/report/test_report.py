@@ -54,6 +54,17 @@ def test_report_of_a_comparison(comparison: Path) -> None:
     assert "smallest possible p is 0.1" in text or "at the 5 % level" in text
     assert "| left gearboxes | left | ratio 1:N | 1:50 |" in text
     assert "Grid of EA-CoRL's maps: 3 evenly spaced factors per group over its bounds" in text
+    # Every finished seed's best policy against its speed limits: one row each, its groups' peaks.
+    rows = re.findall(r"^\| (EA-CoRL|PT-FT|fixed \(original design\)) seed (\d) \| (.*) \|$", text, re.M)
+    assert sorted((m, int(k)) for m, k, _ in rows) == sorted(
+        [("EA-CoRL", k) for k in range(3)]
+        + [("PT-FT", k) for k in range(3)]
+        + [("fixed (original design)", 0)]
+    )
+    for _, _, cells in rows:
+        left, right, within = cells.split(" | ")
+        peaks = [float(c.split(";")[0]) for c in (left, right)]
+        assert within == ("yes" if max(peaks) <= 1.1 else "**no**")
     # Without filmstrips the report says what is missing, and how to make it.
     assert "no filmstrip of EA-CoRL's best run: `eacorl play" in text
 

@@ -168,6 +168,8 @@ class CodesignVecEnv(VecEnv):
     @torch.inference_mode()
     def reset(self) -> TensorDict:
         self._reset_where(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
+        # Episodes that ended before a full reset (an evaluation's, before training) are not the next log's.
+        self._clear_ended()
         self._obs = self._observations(self._frame())
         return self._obs
 
@@ -244,18 +246,17 @@ class CodesignVecEnv(VecEnv):
 
     def _log_ended(self, dones: torch.Tensor, terminated: torch.Tensor, time_outs: torch.Tensor) -> None:
         """Add the finished episodes' figures to the sums that episode_log reads."""
-        ended = dones.to(self.sim.dtype)
         figures = {f"Episode_Reward/{name}": sums for name, sums in self._episode_sums.items()}
         figures["Episode_Metric/success_rate"] = self._episode_success
         figures.update({f"Episode_Metric/{name}_max": m for name, m in self._episode_max.items()})
         figures["Episode_Termination/terminated"] = terminated
         figures["Episode_Termination/time_out"] = time_outs
         for name, values in figures.items():
-            zero = torch.zeros((), dtype=self.sim.dtype, device=self.device)
-            total = self._ended_sums.setdefault(name, zero)
+            if name not in self._ended_sums:  # a task's metrics appear at its first step
+                self._ended_sums[name] = torch.zeros((), dtype=self.sim.dtype, device=self.device)
             # where, not a product: a running env's maximum may still be -inf, and -inf * 0 is NaN.
-            total += torch.where(dones, values.to(self.sim.dtype), 0.0).sum()
-        self._ended_count += ended.sum()
+            self._ended_sums[name] += torch.where(dones, values.to(self.sim.dtype), 0.0).sum()
+        self._ended_count += dones.sum()
 
     @torch.inference_mode()
     def episode_log(self) -> dict[str, float]:
@@ -264,10 +265,13 @@ class CodesignVecEnv(VecEnv):
         host: once per PPO iteration, not per step."""
         count = int(self._ended_count.item())
         log = {name: float(total.item()) / count for name, total in self._ended_sums.items()} if count else {}
+        self._clear_ended()
+        return log
+
+    def _clear_ended(self) -> None:
         for total in self._ended_sums.values():
             total.zero_()
         self._ended_count.zero_()
-        return log
 
     def _reset_where(self, mask: torch.Tensor) -> None:
         """Start new episodes where mask [N] holds: every env's start state is drawn, the masked ones kept."""

@@ -2,6 +2,8 @@
 
 A point dominates another if it is no worse in every objective and better in one. The front of a set is
 its non-dominated points; of equal points, the first stands for all (the front lists each once).
+Written here because Optuna keeps its own (optuna.study._multi_objective, optuna._hypervolume) private, and
+these few lines are not worth a dependency on pymoo.
 """
 
 from __future__ import annotations

@@ -50,13 +50,18 @@ class DemandRecord:
         return self.torque - self.back_emf * self.qd
 
 
-def record_demand(run: Path, design: np.ndarray | None = None, seed: int | None = None) -> list[DemandRecord]:
+def record_demand(
+    run: Path, design: np.ndarray | None = None, seed: int | None = None, original: bool = True
+) -> list[DemandRecord]:
     """RUN's best policy on the original design, then on its best design (or `design`) unless that is the
-    original; one episode per environment of a PlaySession each (seed: of the start states)."""
+    original; one episode per environment of a PlaySession each (seed: of the start states). With
+    original=False, on the best (or given) design alone."""
     session = PlaySession(run, design, seed=seed)
     designs = {"original": session.space.original()}
     if not np.allclose(session.design, designs["original"]):
         designs["best" if session.is_best else "given"] = session.design
+        if not original:
+            del designs["original"]
     env = session.env
     tap = _FrameTap(env.task)
     env.task = tap

@@ -13,10 +13,12 @@ import itertools
 import numpy as np
 from scipy import stats
 
+from eacorl.codesign.fitness.success_then_return import SuccessThenReturn
 from eacorl.design.design_space import DesignSpace
-from eacorl.report.stats import ALPHA, MethodSummary, holm, median_quartiles
+from eacorl.report.stats import ALPHA, MethodSummary, holm, markdown_row, median_quartiles
 
-SUCCEEDS = 0.5  # a seed's best design succeeds at this success rate (success-then-return's threshold)
+# A design succeeds at the success rate at which success-then-return counts it done.
+SUCCEEDS = SuccessThenReturn.THRESHOLD
 AT_BOUND = 0.02  # a factor within 2 % of its bounds' span of a bound is at that bound
 
 SPREAD_DEFINITION = (
@@ -36,7 +38,7 @@ def design_spread_section(summaries: list[MethodSummary], space: DesignSpace) ->
     shown = [s for s in summaries if s.best_design is not None and len(s.best_design)]
     if not shown:
         return []
-    lines = [_row(["method", "seeds", *space.names]), _row(["---"] * (space.dim + 2))]
+    lines = [markdown_row(["method", "seeds", *space.names]), markdown_row(["---"] * (space.dim + 2))]
     span = space.upper - space.lower
     for s in shown:
         cells = [s.label, str(s.seeds)]
@@ -47,7 +49,7 @@ def design_spread_section(summaries: list[MethodSummary], space: DesignSpace) ->
             at = [f"{n} at {side}" for n, side in ((low, "lower"), (high, "upper")) if n]
             spread = f"{factors.min():.2f}–{factors.max():.2f}"
             cells.append("; ".join([median_quartiles(factors), spread, *at]))
-        lines.append(_row(cells))
+        lines.append(markdown_row(cells))
     return [*lines, "", SPREAD_DEFINITION, ""]
 
 
@@ -57,8 +59,8 @@ def success_section(summaries: list[MethodSummary]) -> list[str]:
     if not counted:
         return []
     succeeding = {s.method: int(np.sum(s.best_success >= SUCCEEDS)) for s in counted}
-    lines = [_row(["method", "seeds", "seeds succeeding"]), _row(["---"] * 3)]
-    lines += [_row([s.label, str(s.seeds), str(succeeding[s.method])]) for s in counted]
+    lines = [markdown_row(["method", "seeds", "seeds succeeding"]), markdown_row(["---"] * 3)]
+    lines += [markdown_row([s.label, str(s.seeds), str(succeeding[s.method])]) for s in counted]
     pairs = list(itertools.combinations(counted, 2))
     if pairs:
         p = np.array(
@@ -73,16 +75,14 @@ def success_section(summaries: list[MethodSummary]) -> list[str]:
             ]
         )
         adjusted = holm(p)
-        lines += ["", _row(["pair", "succeeding", "Fisher's p", "Holm's p", "verdict"]), _row(["---"] * 5)]
+        header = ["pair", "succeeding", "Fisher's p", "Holm's p", "verdict"]
+        lines += ["", markdown_row(header), markdown_row(["---"] * len(header))]
         for (a, b), p_pair, p_holm in zip(pairs, p, adjusted, strict=True):
             verdict = "no significant difference"
             if p_holm < ALPHA:
                 rate_a, rate_b = (succeeding[s.method] / s.seeds for s in (a, b))
                 verdict = f"{a.label if rate_a > rate_b else b.label} succeeds more often"
             counts = f"{succeeding[a.method]}/{a.seeds} vs {succeeding[b.method]}/{b.seeds}"
-            lines.append(_row([f"{a.label} vs {b.label}", counts, f"{p_pair:.3g}", f"{p_holm:.3g}", verdict]))
+            pair = f"{a.label} vs {b.label}"
+            lines.append(markdown_row([pair, counts, f"{p_pair:.3g}", f"{p_holm:.3g}", verdict]))
     return [*lines, "", SUCCESS_DEFINITION, ""]
-
-
-def _row(cells: list[str]) -> str:
-    return "| " + " | ".join(cells) + " |"

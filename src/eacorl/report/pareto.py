@@ -15,17 +15,21 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from eacorl.codesign.fitness.success_then_return import SuccessThenReturn
 from eacorl.design.hardware import hardware_values
 from eacorl.evolution.pareto import non_dominated
 from eacorl.report.runs import Run, method_color, method_label
 
-SUCCEEDS = 0.5  # a design succeeds at this success rate (success-then-return's threshold)
+# A design succeeds at the success rate at which success-then-return counts it done.
+SUCCEEDS = SuccessThenReturn.THRESHOLD
 
 
-def front_mask(run: Run) -> np.ndarray:
-    """[n] the rows of the run's generations.csv that no other row dominates in its objectives."""
+def front_order(run: Run) -> np.ndarray:
+    """The rows of the run's generations.csv that no other row dominates in its objectives, by fitness:
+    the front's numbering in the figure and the table."""
     columns = ["fitness", *(f"cost_{name}" for name in run.cfg.codesign.objectives[1:])]
-    return non_dominated(np.column_stack([run.table[c] for c in columns]))
+    front = np.flatnonzero(non_dominated(np.column_stack([run.table[c] for c in columns])))
+    return front[np.argsort(run.table["fitness"][front], kind="stable")]
 
 
 def pareto_section(runs: list[Run], figures: Path, image: Callable[[Path, str], str]) -> list[str]:
@@ -38,24 +42,25 @@ def pareto_section(runs: list[Run], figures: Path, image: Callable[[Path, str], 
         if not run.cfg.codesign.multi_objective or not run.table:
             continue
         name = f"{run.method}_seed_{run.seed}"
-        path = front_figure(run, original, figures / f"pareto_{name}.png")
+        order = front_order(run)
+        path = front_figure(run, order, original, figures / f"pareto_{name}.png")
         lines += [
             f"{method_label(run.method)} seed {run.seed}: {len(run.table['fitness'])} designs evaluated, "
             f"objectives {', '.join(run.cfg.codesign.objectives)} (all minimised).",
             "",
             image(path, f"Pareto front of {method_label(run.method)} seed {run.seed}"),
             "",
-            front_table(run),
+            front_table(run, order),
             "",
         ]
     return lines
 
 
-def front_figure(run: Run, original: float | None, path: Path) -> Path:
-    """One panel per cost: every evaluated design's return against the cost, the front numbered."""
+def front_figure(run: Run, order: np.ndarray, original: float | None, path: Path) -> Path:
+    """One panel per cost: every evaluated design's return against the cost, the front (rows `order`)
+    numbered."""
     costs = list(run.cfg.codesign.objectives[1:])
-    table, front = run.table, front_mask(run)
-    order = np.flatnonzero(front)[np.argsort(table["fitness"][front], kind="stable")]
+    table = run.table
     succeeded = table["success"] >= SUCCEEDS
     fig = Figure(figsize=(5.6 * len(costs) + 0.4, 4.6), layout="constrained")
     axes = fig.subplots(1, len(costs), squeeze=False)[0]
@@ -97,11 +102,9 @@ def front_figure(run: Run, original: float | None, path: Path) -> Path:
     return path
 
 
-def front_table(run: Run) -> str:
-    """Markdown: the front's designs by fitness, with the objectives, return, success and every part."""
+def front_table(run: Run, order: np.ndarray) -> str:
+    """Markdown: the front's designs (rows `order`), with the objectives, return, success and every part."""
     table, space = run.table, run.space
-    front = np.flatnonzero(front_mask(run))
-    front = front[np.argsort(table["fitness"][front], kind="stable")]
     costs = list(run.cfg.codesign.objectives[1:])
     items = hardware_values(space, space.original())
     header = ["#", "generation", "fitness", "return", "success", *costs]
@@ -111,7 +114,7 @@ def front_table(run: Run) -> str:
     original += [f"{space.cost_values(space.original())[c][0]:g}" for c in costs]
     original += [v.format(v.original) for v in items]
     lines.append("| " + " | ".join(original) + " |")
-    for number, k in enumerate(front, start=1):
+    for number, k in enumerate(order, start=1):
         design = np.array([table[name][k] for name in space.names])
         cells = [str(number), f"{int(table['generation'][k])}", f"{table['fitness'][k]:.3f}"]
         cells += [f"{table['return'][k]:.1f}", f"{table['success'][k]:.0%}"]

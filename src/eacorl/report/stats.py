@@ -289,7 +289,7 @@ def statistics_section(
     if optimum is not None:
         header += ["distance to optimum (median)"]
         header += ["J* − J_opt (median)"] if optimum.fitness is not None else []
-    lines = [_row(header), _row(["---"] * len(header))]
+    lines = [markdown_row(header), markdown_row(["---"] * len(header))]
     for s in summaries:
         cells = [s.label, str(s.seeds), median_quartiles(s.best_fitness)]
         if specialist:
@@ -299,7 +299,7 @@ def statistics_section(
             cells.append(_median(distances_to_optimum(s, space, optimum)))
             if optimum.fitness is not None:
                 cells.append(_median(s.best_fitness - optimum.fitness))
-        lines.append(_row(cells))
+        lines.append(markdown_row(cells))
     definitions = [SPREAD_DEFINITION, *([SPECIALIST_DEFINITION] if specialist else [])]
     if optimum is not None:
         where = ", ".join(f"{n} = {v:.3f}" for n, v in space.as_dict(optimum.design).items())
@@ -315,8 +315,8 @@ def statistics_section(
             f"Every pair of methods, J* (lower is better); Holm's correction over the m = {tested} "
             f"pair{'s' * (tested != 1)} tested:",
             "",
-            _row(["pair", "seeds", "U", "p", "Holm's p", "A [95 % CI]", "verdict", power]),
-            _row(["---"] * 8),
+            markdown_row(["pair", "seeds", "U", "p", "Holm's p", "A [95 % CI]", "verdict", power]),
+            markdown_row(["---"] * 8),
             *(_pair_row(t) for t in tests),
         ]
         definitions.append(TEST_DEFINITIONS)
@@ -334,7 +334,7 @@ def _pair_row(t: PairTest) -> str:
             if few
             else "not tested: a J* is not finite"
         )
-        return _row([pair, seeds, "", "", "", "", untested, ""])
+        return markdown_row([pair, seeds, "", "", "", "", untested, ""])
     floor = smallest_p(t.a.seeds, t.b.seeds)
     power = ""
     if t.significant:
@@ -345,7 +345,7 @@ def _pair_row(t: PairTest) -> str:
             verdict = f"too few seeds to decide (smallest possible p {floor:.3g})"
         power = str(t.seeds_for_power) if t.seeds_for_power is not None else f"> {POWER_SEEDS[-1]}"
     effect = f"{t.effect:.2f} [{t.effect_ci[0]:.2f}, {t.effect_ci[1]:.2f}]"
-    return _row([pair, seeds, f"{t.u:.1f}", f"{t.p:.3g}", f"{t.p_holm:.3g}", effect, verdict, power])
+    return markdown_row([pair, seeds, f"{t.u:.1f}", f"{t.p:.3g}", f"{t.p_holm:.3g}", effect, verdict, power])
 
 
 def smallest_p(n: int, m: int) -> float:
@@ -358,7 +358,7 @@ def _median(values: np.ndarray) -> str:
     return f"{np.median(values):.3f}" if len(values) else "n/a"
 
 
-def _row(cells: list[str]) -> str:
+def markdown_row(cells: list[str]) -> str:
     return "| " + " | ".join(cells) + " |"
 
 

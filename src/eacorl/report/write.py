@@ -250,8 +250,9 @@ def _every_seed_speed(groups: dict[str, list[Run]], missing: list[str]) -> list[
             if run.generations_done < run.cfg.evolution.generations:
                 continue
             try:
-                # The last record is of the best design (the original's alone where that is the best).
-                records[f"{method_label(method)} seed {run.seed}"] = record_demand(run.folder)[-1]
+                # The best design's record (the original's where that is the best).
+                (record,) = record_demand(run.folder, original=False)
+                records[f"{method_label(method)} seed {run.seed}"] = record
             except ConfigError as err:
                 missing.append(f"no speed check of {method_label(method)} seed {run.seed}: {err}")
     if not records:

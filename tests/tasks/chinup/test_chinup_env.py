@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+import pytest
 import torch
 from tensordict import TensorDict
 
@@ -25,8 +26,10 @@ def test_vec_env_contract(chinup_env: Build) -> None:
     }
     assert all(v.dtype == torch.float32 for v in obs.values())
     assert env.episode_length_buf.dtype == torch.long
+    returns = torch.zeros(4)
     for t in range(10):
         obs, rewards, dones, extras = env.step(torch.zeros(4, 34))
+        returns += rewards
         assert rewards.shape == (4,) and rewards.dtype == torch.float32 and torch.isfinite(rewards).all()
         assert dones.shape == (4,) and extras["time_outs"].shape == (4,)
         assert extras["episode_success"].shape == (4,)
@@ -43,8 +46,16 @@ def test_vec_env_contract(chinup_env: Build) -> None:
     } <= set(log)
     assert log["Episode_Reward/chin_up"] > 0 and log["Episode_Metric/head_above_bar_max"] < 0
     assert log["Episode_Termination/time_out"] == 1.0 and log["Episode_Termination/terminated"] == 0.0
+    # The terms' episode sums, averaged over the 4 episodes, add up to their mean return.
+    terms = sum(v for k, v in log.items() if k.startswith("Episode_Reward/"))
+    assert terms == pytest.approx(returns.mean().item(), rel=1e-5)
     assert env.episode_log() == {}  # read once: the sums start anew
     assert (env.episode_length_buf == 0).all()  # auto-reset
+    # Episodes that ended before a full reset (set_designs) are not counted after it.
+    for _ in range(10):
+        env.step(torch.zeros(4, 34))
+    env.set_designs(np.ones((2, 4)))
+    assert env.episode_log() == {}
 
 
 def test_set_designs_expands_to_envs(chinup_env: Build) -> None:
