@@ -18,8 +18,10 @@ from eacorl.benchmark.suite import load_suite, shipped_suites
 from eacorl.cli.main import main
 from eacorl.codesign.run_store import RunStore
 from eacorl.compare.jobs import run_job
+from eacorl.compare.pipeline import best_runs
 from eacorl.config import load_config, resolve_task
 from eacorl.report.runs import find_runs, read_table
+from eacorl.utils.checkpoint import RunFolderError
 
 TINY_SUITE = {
     "methods": ["ea-corl", "fixed"],
@@ -102,6 +104,74 @@ def test_a_verifying_suite_trains_each_best_designs_specialists(tmp_path: Path) 
     assert again.specialists == {lost: "start", **dict.fromkeys(kept, "done")}
     assert {f: RunStore(f).best_path.stat().st_mtime_ns for f in kept} == {f: verified[f] for f in kept}
     assert RunStore(lost).completed_generations() == 1
+
+
+def test_an_export_keeps_the_finished_results_and_a_copy_of_it_continues_the_suite(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """What a session leaves in git: finished runs and specialists without logs or checkpoints (but each
+    method's best run's newest); the suite continued from a copy makes only what the export left out."""
+    suite = _suite_file(tmp_path, {**TINY_SUITE, "verify": {"iterations": 2, "seeds": 1}})
+    tasks = load_suite(suite).tasks
+    out, dest = tmp_path / "bench", tmp_path / "kept"
+    run_benchmark(tasks, out, sweep_resolution=0, filmstrips=False)
+    specs = plan_task(tasks[0], out)
+    # A run only just started (its config written), and a finished run whose specialist is not.
+    started, verified, *finished = specs
+    shutil.rmtree(started.folder / "checkpoints")
+    for name in ("generations.csv", "best.json"):
+        (started.folder / name).unlink()
+    (specialist,) = [p for p in (verified.folder / "verify").iterdir() if p.is_dir()]
+    shutil.rmtree(specialist / "checkpoints")
+    (specialist / "best.json").unlink()
+
+    assert main(["benchmark", suite, "--out", str(out), "--export", str(dest)]) == 0
+    assert (
+        "export: gearlift: 3 of 4 runs finished, 2 of 3 specialists; the rest left out"
+        in capsys.readouterr().out
+    )
+    kept = dest / "gearlift"
+    assert not (kept / started.folder.relative_to(out / "gearlift")).exists()
+    assert not (kept / specialist.relative_to(out / "gearlift")).exists()
+    assert not [*kept.rglob("tensorboard"), *kept.rglob(".lock")]
+    best = {m: kept / f.relative_to(out / "gearlift") for m, f in best_runs([verified, *finished]).items()}
+    assert sorted(p.parent.parent for p in kept.rglob("checkpoints/gen_*")) == sorted(best.values())
+    assert not (dest / "summary.md").exists()  # no task is complete
+    pruned = next(
+        kept / s.folder.relative_to(out / "gearlift")
+        for s in finished
+        if s.folder not in best_runs(specs).values()
+    )
+    with pytest.raises(RunFolderError, match="no checkpoint to continue from"):
+        RunStore(pruned).restore_latest(None, None)
+    capsys.readouterr()
+    assert main(["resume", str(pruned)]) == 2  # starting it over would lose the results kept
+    assert "holds results up to generation 1 but no checkpoint" in capsys.readouterr().err
+
+    copy = tmp_path / "continued"
+    shutil.copytree(dest, copy)
+    stamps = {p: p.stat().st_mtime_ns for p in copy.rglob("best.json")}
+    result = run_benchmark(tasks, copy, sweep_resolution=0, filmstrips=False)
+    moved = copy / "gearlift"
+    assert result.statuses == {
+        moved / started.folder.relative_to(out / "gearlift"): "start",
+        **{moved / s.folder.relative_to(out / "gearlift"): "done" for s in (verified, *finished)},
+    }
+    assert [f for f, status in result.specialists.items() if status != "done"] == [
+        moved / specialist.relative_to(out / "gearlift")
+    ]
+    assert {p: p.stat().st_mtime_ns for p in stamps} == stamps  # nothing the export kept was made again
+    assert main(["benchmark", suite, "--out", str(copy), "--export", str(dest)]) == 0
+    assert "export: gearlift: 4 of 4 runs finished, 4 of 4 specialists (complete)" in capsys.readouterr().out
+    assert "](gearlift/report.md)" in (dest / "summary.md").read_text()
+    assert not list(dest.glob(".gearlift*"))  # the staging copy and the replaced one are gone
+
+    # A benchmark begun afresh, exported over the results it did not continue from: refused, nothing lost.
+    (tmp_path / "afresh" / "gearlift").mkdir(parents=True)
+    kept_files = sorted(dest.rglob("*"))
+    assert main(["benchmark", suite, "--out", str(tmp_path / "afresh"), "--export", str(dest)]) == 2
+    assert "exporting would lose them" in capsys.readouterr().err
+    assert sorted(dest.rglob("*")) == kept_files
 
 
 BAD_SUITES = {

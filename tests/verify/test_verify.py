@@ -115,9 +115,12 @@ def test_verify_repeats_no_finished_specialist_and_resumes_a_killed_one(
     again = eacorl.verify(run, [FAR, _label(optimum)], iterations=ITERATIONS, seeds=2)
     assert set(again.statuses.values()) == {"done"} and resume_calls == []
 
-    # A specialist killed before its generation was committed: the only one that trains again.
+    # A specialist killed before its generation was committed (so before the views derived from it were
+    # written): the only one that trains again.
     killed = run / "verify" / "left3.5_right1_s0"
     shutil.rmtree(killed / "checkpoints")
+    for view in ("generations.csv", "learning_curve.csv", "best.json", "policy.onnx"):
+        (killed / view).unlink()
     resumed = eacorl.verify(run, [FAR, optimum], iterations=ITERATIONS, seeds=2)
     assert resumed.statuses[killed] == "resume" and resume_calls == [killed.name]
     # It scores as before (a run repeats bit for bit), and the summary holds every specialist once.

@@ -37,6 +37,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="cores the runs may take on this machine, packed by their thread counts (default: all; "
         "fewer leaves some free for other work); not with --ray",
     )
+    p.add_argument(
+        "--export",
+        default=None,
+        metavar="DEST",
+        help="run nothing: copy the finished results in DIR to DEST, each task's folder replaced whole, "
+        "without TensorBoard logs, unfinished runs and checkpoints (but each method's best run's newest), "
+        "small enough to keep in git; `eacorl benchmark SUITE --out` a copy of DEST continues the suite",
+    )
     add_report_arguments(p)
     p.set_defaults(func=benchmark)
 
@@ -53,6 +61,12 @@ def benchmark(args: argparse.Namespace) -> int:
     only = [name.strip() for name in args.only.split(",") if name.strip()] if args.only else None
     # Absolute, because Ray workers do not run in this directory.
     out = Path(args.out).resolve()
+    if args.export is not None:
+        from eacorl.benchmark.export import export_benchmark
+
+        for export in export_benchmark(suite.select(only), out, Path(args.export)):
+            print(export.line(), flush=True)
+        return 0
     run_benchmark(
         suite.select(only),
         out,

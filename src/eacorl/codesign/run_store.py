@@ -81,13 +81,25 @@ class RunStore:
     def completed_generations(self) -> int:
         """Generations of the checkpoint a resumed run continues from (0: none yet, or PT-FT's pre-training
         only): the newest intact one."""
+        checkpoint = self.newest_intact_checkpoint()
+        return 0 if checkpoint is None else int(read_json(checkpoint / "loop.json")["generation"])
+
+    def newest_intact_checkpoint(self) -> Path | None:
         for checkpoint in reversed(self.committed()):
             try:
                 verify_checkpoint(checkpoint, STATE_FILE)
-                return int(read_json(checkpoint / "loop.json")["generation"])
+                return checkpoint
             except CheckpointError:
                 continue
-        return 0
+        return None
+
+    def recorded_generations(self) -> int:
+        """Generations the folder's views record (generations.csv, with best.json): what a results folder
+        whose checkpoints were left out (eacorl.benchmark.export) still says of its run."""
+        if not self.best_path.exists() or not self.table_path.exists():
+            return 0
+        with self.table_path.open(newline="") as table:
+            return max((int(row["generation"]) for row in csv.DictReader(table)), default=0)
 
     def commit(
         self,
@@ -155,6 +167,13 @@ class RunStore:
         if damaged:
             reasons = "; ".join(map(str, damaged))
             raise RunFolderError(f"run folder '{self.root}' has no checkpoint that can be read: {reasons}")
+        recorded = self.recorded_generations()
+        if recorded:
+            # Starting over would overwrite the results that are all that is left of this run.
+            raise RunFolderError(
+                f"run folder '{self.root}' holds results up to generation {recorded} but no checkpoint "
+                "to continue from (they were left out); choose another folder"
+            )
         return None
 
     def write_views(self, loop_state: LoopState, best: dict[str, Any] | None) -> None:

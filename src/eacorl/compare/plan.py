@@ -1,8 +1,10 @@
 """The runs of a comparison and where each stands, read from its run folder alone.
 
 A comparison is the folder DIR/<method>/seed_<k> of every method and seed. A run is `done` when its latest
-checkpoint has completed all evolution.generations, `resume` when its folder holds a config.yaml but not all
-generations (it was killed, or is still being written by another process), and `start` when it has none.
+checkpoint has completed all evolution.generations (or, in a results folder whose checkpoints were left out
+by eacorl.benchmark.export, when its generations.csv and best.json record them all), `resume` when its
+folder holds a config.yaml but not all generations (it was killed, or is still being written by another
+process), and `start` when it has none.
 """
 
 from __future__ import annotations
@@ -71,4 +73,7 @@ def run_status(spec: RunSpec) -> Status:
             f"run folder '{spec.folder}' holds a run with another config than this comparison's; "
             "repeat the comparison with the same task, preset and overrides, or choose another --out"
         )
-    return "done" if store.completed_generations() >= spec.cfg.evolution.generations else "resume"
+    generations = spec.cfg.evolution.generations
+    if store.completed_generations() >= generations:
+        return "done"
+    return "done" if not store.committed() and store.recorded_generations() >= generations else "resume"
