@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import functools
 import importlib
+import os
 import re
+import sys
 from collections.abc import Callable
 from importlib.metadata import EntryPoint, entry_points
 from typing import Any, ClassVar, Generic, TypeVar
@@ -63,18 +65,33 @@ def describe(value: object) -> str:
     return f"a {type(value).__name__}"
 
 
-def _entry_points(group: str) -> list[EntryPoint]:
-    """The group's entry points, one per name: eacorl's own first."""
-    points = list(entry_points(group=group))
-    own = [p for p in points if _is_own(p)]
-    unique: dict[str, EntryPoint] = {}
-    for point in [*own, *sorted((p for p in points if not _is_own(p)), key=lambda p: p.name)]:
-        unique.setdefault(point.name, point)
-    return list(unique.values())
+def _entry_points(group: str) -> list[tuple[EntryPoint, bool]]:
+    """The group's entry points, one per name, each with whether it is eacorl's own: those first."""
+    return list(_scan(group, _installed_state()))
 
 
-def _is_own(point: EntryPoint) -> bool:
-    return point.dist is not None and point.dist.name == _OWN_DISTRIBUTION
+def _installed_state() -> tuple[tuple[str, int | None], ...]:
+    """What the installed distributions depend on: each sys.path entry and its folder's modification time,
+    which an install or uninstall there changes (it adds or removes a .dist-info folder)."""
+    state = []
+    for entry in sys.path:
+        try:
+            state.append((entry, os.stat(entry or ".").st_mtime_ns))
+        except OSError:
+            state.append((entry, None))
+    return tuple(state)
+
+
+@functools.lru_cache(maxsize=64)
+def _scan(group: str, installed: tuple[tuple[str, int | None], ...]) -> tuple[tuple[EntryPoint, bool], ...]:
+    # Cached because reading every distribution's metadata takes tens of milliseconds, and a config's
+    # check asks for each of its names' groups: loading a benchmark's configs spent most of its time here.
+    points = [(p, p.dist is not None and p.dist.name == _OWN_DISTRIBUTION) for p in entry_points(group=group)]
+    others = sorted((p for p, own in points if not own), key=lambda p: p.name)
+    unique: dict[str, tuple[EntryPoint, bool]] = {}
+    for point, own in [*((p, True) for p, own in points if own), *((p, False) for p in others)]:
+        unique.setdefault(point.name, (point, own))
+    return tuple(unique.values())
 
 
 def unknown_name(field: str, kind: str, name: object, names: list[str], group: str) -> str:
@@ -89,9 +106,9 @@ def registered_names(group: str) -> list[str]:
     """Every name of a group, importing nothing: eacorl's own, then those registered in code (in their
     order), then other packages' entry points, by name."""
     points = _entry_points(group)
-    names = [p.name for p in points if _is_own(p)]
+    names = [p.name for p, own in points if own]
     names += [n for n in _IN_CODE.get(group, {}) if n not in names]
-    return names + [p.name for p in points if p.name not in names]
+    return names + [p.name for p, _ in points if p.name not in names]
 
 
 class Registry(Generic[T]):
@@ -163,7 +180,7 @@ class Registry(Generic[T]):
         target = _IN_CODE.get(self.group, {}).get(name)
         source = f"'{name}'"
         if target is None:
-            point = next((p for p in _entry_points(self.group) if p.name == name), None)
+            point = next((p for p, _ in _entry_points(self.group) if p.name == name), None)
             if point is not None:
                 target, source = point.value, f"'{name}' (entry point '{point.value}')"
             elif is_import_path(name):
