@@ -25,6 +25,7 @@ import warp as wp
 
 from eacorl.config.schema import ConfigError
 from eacorl.design.design_map import load_design_map
+from eacorl.envs import warp_sim
 from eacorl.envs.batched_sim import BatchedSim
 from eacorl.envs.robot import Robot
 from eacorl.envs.task import ContactSensor
@@ -201,15 +202,23 @@ def test_the_model_law_fields_are_c_mujocos_per_world(runs: dict) -> None:
         np.testing.assert_allclose(got, expected, rtol=1e-6, atol=1e-7, err_msg=name)
 
 
-def test_a_law_on_a_field_mujoco_warp_shares_is_refused_by_law_and_field(tmp_path: Path) -> None:
-    # Sleeping islands weigh velocities by dof_length, which MuJoCo Warp holds once for all worlds and
-    # a link length changes.
-    sleeping = SWING_XML.replace(
-        'integrator="implicitfast"/>', 'integrator="implicitfast"><flag sleep="enable"/></option>'
+@pytest.mark.parametrize("sleep", [True, False])
+def test_a_law_on_a_field_mujoco_warp_shares_is_refused_by_law_and_field(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, sleep: bool
+) -> None:
+    # Sleeping islands weigh velocities by dof_length, which a link length changes and which MuJoCo Warp
+    # holds once for all worlds before 4.2 (per world from 4.2 on): taken out of the per-world fields, as
+    # an older MuJoCo Warp has it, it is refused where the model sleeps, and unread (so allowed) where not.
+    monkeypatch.setattr(warp_sim, "_BATCHABLE", warp_sim._BATCHABLE - {"dof_length"})
+    flags = '><flag sleep="enable"/></option>' if sleep else "/>"
+    (tmp_path / "swing.xml").write_text(
+        SWING_XML.replace('integrator="implicitfast"/>', f'integrator="implicitfast"{flags}')
     )
-    (tmp_path / "swing.xml").write_text(sleeping)
     (tmp_path / "swing.yaml").write_text(SWING_MAP)
     robot = Robot(load_design_map(str(tmp_path / "swing.yaml")))
+    if not sleep:
+        WarpSim(robot, 2, DECIMATION, device="cpu")  # builds: without sleep nothing reads dof_length
+        return
     with pytest.raises(
         ConfigError,
         match=r"^sim.backend: law 'link_length' \(group 'arm'\) changes dof_length .*sim.backend=cpu$",

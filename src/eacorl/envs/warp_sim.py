@@ -66,6 +66,9 @@ _BATCHABLE = frozenset(
 )
 # Fields MuJoCo Warp holds once for all worlds but reads only in sleeping islands (its sleep module).
 _SLEEP_ONLY = frozenset({"dof_length"})
+# Fields MuJoCo Warp (4.2 on) holds once for all worlds but reads only in its SDF narrowphase, which runs
+# only for a model with SDF geoms: the static bounding boxes that a geom's size changes.
+_SDF_ONLY = frozenset({"bvh_aabb"})
 # MuJoCo Warp's solver loop is a conditional node of the captured graph: CUDA 12.4, in the driver and in
 # the toolkit Warp was built with.
 _CONDITIONAL_GRAPHS = (12, 4)
@@ -442,11 +445,15 @@ class WarpSim:
         Warp holds once for all worlds."""
         with wp.ScopedDevice("cpu"):  # host copies, compared on the host
             base, *probes = (_values(_put_model(self.robot, model)) for model in models)
-        sleeps = bool(models[0].opt.enableflags & mujoco.mjtEnableBit.mjENBL_SLEEP)
+        unread = set()
+        if not models[0].opt.enableflags & mujoco.mjtEnableBit.mjENBL_SLEEP:
+            unread |= _SLEEP_ONLY
+        if not (models[0].geom_type == mujoco.mjtGeom.mjGEOM_SDF).any():
+            unread |= _SDF_ONLY
         fields: dict[str, None] = {}
         for group, values in zip(varied, probes, strict=True):
             changed = [name for name, value in values.items() if not _same(value, base[name])]
-            shared = [f for f in changed if f not in _BATCHABLE and (sleeps or f not in _SLEEP_ONLY)]
+            shared = [f for f in changed if f not in _BATCHABLE and f not in unread]
             if shared:
                 raise ConfigError(
                     f"sim.backend: law '{group.law}' (group '{group.name}') changes {', '.join(shared)} per "
