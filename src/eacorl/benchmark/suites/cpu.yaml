@@ -5,10 +5,11 @@
 #     gearlift, gearlift-heavy;
 #   without one: the guide's reach task and the strider example (pip install -e examples/reach -e
 #     examples/strider), Gymnasium's HalfCheetah (pip install 'eacorl[gymnasium]'), the RH5 chin-up.
-# Every run takes 1 thread, so a 2-core machine runs two at once, in this order. Estimated for an idle 2-core
-# machine, a run with its specialists: gear-lift 3-4 min, reach, strider and cheetah 4-6 min, chin-up `quick`
-# 25-30 min; about 12 hours in all (200 cheap runs, 24 chin-up runs, two at a time), resumable: the same
-# command on the same --out continues where it stopped.
+# Every run takes 1 thread, so a 2-core machine runs two at once, in this order. A run with its specialists,
+# two at a time on a 2-core machine (measured beside test runs, docs/results/benchmark_cpu): gear-lift 2-5
+# min, reach 1-2 min, strider 14-20 min; estimated: cheetah 5-10 min, chin-up `quick` 25-30 min; about 15
+# hours in all, resumable: the same command on the same --out continues where it stopped, and on a copy of
+# an `--export` of it on another machine.
 methods: [ea-corl, pt-ft, fixed, random-search]
 seeds: 10
 tasks:
