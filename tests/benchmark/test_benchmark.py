@@ -133,6 +133,10 @@ def test_an_export_keeps_the_finished_results_and_a_copy_of_it_continues_the_sui
     kept = dest / "gearlift"
     assert not (kept / started.folder.relative_to(out / "gearlift")).exists()
     assert not (kept / specialist.relative_to(out / "gearlift")).exists()
+    # Nor the table of that run's specialists, which names the one left out.
+    verified_copy = kept / verified.folder.relative_to(out / "gearlift")
+    assert (verified.folder / "verify" / "verify.csv").exists()
+    assert (verified_copy / "verify").is_dir() and not (verified_copy / "verify" / "verify.csv").exists()
     assert not [*kept.rglob("tensorboard"), *kept.rglob(".lock")]
     best = {m: kept / f.relative_to(out / "gearlift") for m, f in best_runs([verified, *finished]).items()}
     assert sorted(p.parent.parent for p in kept.rglob("checkpoints/gen_*")) == sorted(best.values())
@@ -164,6 +168,7 @@ def test_an_export_keeps_the_finished_results_and_a_copy_of_it_continues_the_sui
     assert main(["benchmark", suite, "--out", str(copy), "--export", str(dest)]) == 0
     assert "export: gearlift: 4 of 4 runs finished, 4 of 4 specialists (complete)" in capsys.readouterr().out
     assert "](gearlift/report.md)" in (dest / "summary.md").read_text()
+    assert (verified_copy / "verify" / "verify.csv").exists()
     assert not list(dest.glob(".gearlift*"))  # the staging copy and the replaced one are gone
 
     # A benchmark begun afresh, exported over the results it did not continue from: refused, nothing lost.

@@ -19,14 +19,13 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
-from eacorl.benchmark.runner import plan_task
+from eacorl.benchmark.runner import plan_task, specialist_statuses
 from eacorl.benchmark.suite import SuiteTask
 from eacorl.benchmark.summary import write_summary
 from eacorl.codesign.run_store import RunStore
 from eacorl.compare.pipeline import best_runs
 from eacorl.compare.plan import run_status
 from eacorl.config.schema import ConfigError
-from eacorl.specialists.api import best_design_specialists
 
 LEFT_OUT = ("checkpoints", "tensorboard", ".lock")
 
@@ -81,11 +80,12 @@ def _export_task(entry: SuiteTask, out: Path, dest: Path) -> TaskExport:
     for spec in finished:
         left_out = set()
         if entry.verify is not None:
-            _, specialists = best_design_specialists(spec.folder, entry.verify.iterations, entry.verify.seeds)
-            unfinished = [s for s in specialists if run_status(s) != "done"]
-            planned_specialists += len(specialists)
-            finished_specialists += len(specialists) - len(unfinished)
-            left_out = {s.folder.resolve() for s in unfinished}
+            statuses = specialist_statuses(spec.folder, entry.verify)
+            left_out = {folder.resolve() for folder, status in statuses.items() if status != "done"}
+            planned_specialists += len(statuses)
+            finished_specialists += len(statuses) - len(left_out)
+            if left_out:  # its table of the specialists is of a set that is not all kept
+                left_out.add((spec.folder / "verify" / "verify.csv").resolve())
         _copy(spec.folder, staging / spec.folder.relative_to(source), left_out)
     for folder in best_runs(finished).values():
         _keep_newest_checkpoint(folder, staging / folder.relative_to(source))

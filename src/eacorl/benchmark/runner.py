@@ -57,7 +57,7 @@ def run_benchmark(
     statuses = {spec.folder: run_status(spec) for specs in plans.values() for spec in specs}
     # Per finished run of a verifying task, what each specialist of its best design needs.
     verified = {
-        spec.folder: _specialist_statuses(spec.folder, budgets[name])
+        spec.folder: specialist_statuses(spec.folder, budgets[name])
         for name, specs in plans.items()
         if budgets[name] is not None
         for spec in specs
@@ -104,7 +104,8 @@ def _job(name: str, spec: RunSpec, budget: SpecialistBudget | None) -> Job:
     return dataclasses.replace(job, label=label, fn=run_and_verify, args=(spec, budget))
 
 
-def _specialist_statuses(run: Path, budget: SpecialistBudget) -> dict[Path, Status]:
+def specialist_statuses(run: Path, budget: SpecialistBudget) -> dict[Path, Status]:
+    """What each specialist of a finished run's best design needs, by its folder."""
     _, specs = best_design_specialists(run, budget.iterations, budget.seeds)
     return {s.folder: run_status(s) for s in specs}
 

@@ -86,11 +86,12 @@ def _installed_state() -> tuple[tuple[str, int | None], ...]:
 def _scan(group: str, installed: tuple[tuple[str, int | None], ...]) -> tuple[tuple[EntryPoint, bool], ...]:
     # Cached because reading every distribution's metadata takes tens of milliseconds, and a config's
     # check asks for each of its names' groups: loading a benchmark's configs spent most of its time here.
-    points = [(p, p.dist is not None and p.dist.name == _OWN_DISTRIBUTION) for p in entry_points(group=group)]
-    others = sorted((p for p, own in points if not own), key=lambda p: p.name)
+    points = entry_points(group=group)
+    own = [p for p in points if p.dist is not None and p.dist.name == _OWN_DISTRIBUTION]
+    others = sorted((p for p in points if p not in own), key=lambda p: p.name)
     unique: dict[str, tuple[EntryPoint, bool]] = {}
-    for point, own in [*((p, True) for p, own in points if own), *((p, False) for p in others)]:
-        unique.setdefault(point.name, (point, own))
+    for point in [*own, *others]:
+        unique.setdefault(point.name, (point, point in own))
     return tuple(unique.values())
 
 
