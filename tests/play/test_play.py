@@ -57,6 +57,7 @@ def test_play_writes_an_mp4_and_a_filmstrip(tmp_path: Path) -> None:
     assert f"wrote {video}" in done.stdout
     data = video.read_bytes()
     assert len(data) > 1000 and data[4:8] == b"ftyp"  # an MP4 container
+    assert not list(tmp_path.glob(".lift*")), "the video's temporary file is left behind"
     strip = tmp_path / "lift_filmstrip.png"
     pixels = image.imread(strip)
     assert pixels.shape[1] > 3 * pixels.shape[0]  # a row of 4 frames

@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from eacorl.config.schema import ConfigError
 from eacorl.report.runs import by_method, find_runs, method_color, method_label
 from eacorl.report.stats import MethodSummary, known_optimum, statistics_section, summarise
+from eacorl.utils.atomic import atomic_save_figure, atomic_write_text
 
 
 def task_summaries(folder: Path) -> tuple[list[MethodSummary], list[str], float | None]:
@@ -60,7 +61,7 @@ def suite_figure(tasks: dict[str, list[MethodSummary]], optima: dict[str, float 
         ax.grid(alpha=0.3, axis="y")
     # Two lines, so that a one-task figure holds the title too.
     fig.suptitle("Each seed's J* (dots, bar: median);\nrings: its best design's specialist, where verified")
-    fig.savefig(path, dpi=110)
+    atomic_save_figure(fig, path, dpi=110)
     return path
 
 
@@ -84,7 +85,7 @@ def write_summary(out: Path, names: list[str]) -> Path:
         lines += [f"![J* per task and method]({Path(os.path.relpath(figure, out)).as_posix()})", ""]
         lines += [_winners(tasks), ""]
     path = out / "summary.md"
-    path.write_text("\n".join([*lines, *sections]) + "\n")
+    atomic_write_text(path, "\n".join([*lines, *sections]) + "\n")
     return path
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
@@ -11,6 +12,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from eacorl.config.schema import ConfigError
+from eacorl.utils.atomic import atomic_save_figure
 
 
 def video_writer_available() -> bool:
@@ -22,7 +24,9 @@ def video_writer_available() -> bool:
 
 
 class Mp4Writer:
-    """Streams frames to an MP4 as they are rendered, so a long episode never sits in memory."""
+    """Streams frames to an MP4 as they are rendered, so a long episode never sits in memory; into a
+    temporary file beside `path`, renamed over it once the video is complete (an interrupted video leaves
+    the previous one)."""
 
     def __init__(self, path: Path, fps: float, width: int, height: int) -> None:
         try:
@@ -33,10 +37,17 @@ class Mp4Writer:
             ) from None
         path.parent.mkdir(parents=True, exist_ok=True)
         self.path = path
+        # ffmpeg takes the container from the suffix, so the temporary name ends as the final one does.
+        self._partial = path.with_name(f".{path.stem}.partial{path.suffix}")
         # yuv420p plays everywhere and needs even sizes; a macro block of 2 keeps the asked size (the
         # default, 16, would rescale frames).
         self._gen: Any = imageio_ffmpeg.write_frames(
-            str(path), (width, height), fps=fps, codec="libx264", pix_fmt_out="yuv420p", macro_block_size=2
+            str(self._partial),
+            (width, height),
+            fps=fps,
+            codec="libx264",
+            pix_fmt_out="yuv420p",
+            macro_block_size=2,
         )
         self._gen.send(None)
         self.frames = 0
@@ -51,7 +62,15 @@ class Mp4Writer:
     def __exit__(
         self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
     ) -> None:
-        self._gen.close()
+        try:
+            self._gen.close()
+        except BaseException:
+            self._partial.unlink(missing_ok=True)
+            raise
+        if exc_type is None:
+            os.replace(self._partial, self.path)
+        else:
+            self._partial.unlink(missing_ok=True)
 
 
 def save_filmstrip(frames: Sequence[np.ndarray], times: Sequence[float], title: str, path: Path) -> Path:
@@ -68,5 +87,5 @@ def save_filmstrip(frames: Sequence[np.ndarray], times: Sequence[float], title: 
     fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    atomic_save_figure(fig, path, dpi=110)
     return path

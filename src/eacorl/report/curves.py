@@ -13,6 +13,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from eacorl.report.runs import Run, Table, best_run, fitness_labels, method_color, method_label, method_shown
+from eacorl.utils.atomic import atomic_save_figure
 
 
 def best_so_far(table: Table) -> tuple[np.ndarray, np.ndarray]:
@@ -50,7 +51,7 @@ def fitness_figure(groups: dict[str, list[Run]], path: Path) -> Path:
     ax.set_ylabel(f"best-so-far fitness J*, lower is better\n({'; '.join(labels)})")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.savefig(path, dpi=120)
+    atomic_save_figure(fig, path, dpi=120)
     return path
 
 
@@ -92,7 +93,7 @@ def learning_figure(groups: dict[str, list[Run]], path: Path) -> Path:
         ax.grid(alpha=0.3)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=9)
-    fig.savefig(path, dpi=120)
+    atomic_save_figure(fig, path, dpi=120)
     return path
 
 

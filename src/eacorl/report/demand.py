@@ -16,6 +16,7 @@ Figures are bare matplotlib Figures (no pyplot): files only, no window and no gl
 from __future__ import annotations
 
 import csv
+import io
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,6 +26,7 @@ from matplotlib.figure import Figure
 
 from eacorl.design.design_space import DesignSpace
 from eacorl.play.demand import DemandRecord, record_demand
+from eacorl.utils.atomic import atomic_save_figure, atomic_write_text
 
 AT_LIMIT = 0.02  # a step is at a limit within 2 % of it
 SPEED_BOUND = 1.1  # a policy that respects its design's speed limit stays within 10 % of it
@@ -121,25 +123,26 @@ def peak_speed_table(records: dict[str, DemandRecord]) -> str:
 def write_table_csv(records: list[DemandRecord], path: Path) -> Path:
     """The table in long form, one row per design and joint, with the design's factor and limits."""
     fields = [field for field, _, _ in _COLUMNS]
-    with path.open("w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(["design", "group", "joint", "factor", "tau_max", "qd_max", *fields])
-        for record in records:
-            space, demand = record.space, joint_demand(record)
-            for j, joint in enumerate(space.joints):
-                g = space.joint_group[j]
-                figures = [f"{getattr(demand, field)[j]:.6g}" for field in fields]
-                writer.writerow(
-                    [
-                        record.label,
-                        _group_name(space, g),
-                        joint,
-                        f"{record.design[g] if g >= 0 else 1.0:.6g}",
-                        f"{record.tau_max[j]:.6g}",
-                        f"{record.qd_max[j]:.6g}",
-                        *figures,
-                    ]
-                )
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["design", "group", "joint", "factor", "tau_max", "qd_max", *fields])
+    for record in records:
+        space, demand = record.space, joint_demand(record)
+        for j, joint in enumerate(space.joints):
+            g = space.joint_group[j]
+            figures = [f"{getattr(demand, field)[j]:.6g}" for field in fields]
+            writer.writerow(
+                [
+                    record.label,
+                    _group_name(space, g),
+                    joint,
+                    f"{record.design[g] if g >= 0 else 1.0:.6g}",
+                    f"{record.tau_max[j]:.6g}",
+                    f"{record.qd_max[j]:.6g}",
+                    *figures,
+                ]
+            )
+    atomic_write_text(path, out.getvalue())
     return path
 
 
@@ -177,7 +180,7 @@ def torque_speed_figure(records: list[DemandRecord], path: Path, title: str) -> 
                 ax.set_ylabel(f"{delivered}torque τ / τ_max at d = 1")
                 ax.legend(fontsize=7, markerscale=2, loc="upper right")
     fig.suptitle(title)
-    fig.savefig(path, dpi=110)
+    atomic_save_figure(fig, path, dpi=110)
     return path
 
 
@@ -242,7 +245,7 @@ def timeline_figure(records: list[DemandRecord], path: Path, title: str, episode
         axes[row, 0].set_ylim(0.0, max(1.1, axes[row, 0].get_ylim()[1]))
     axes[0, 0].legend(fontsize=8, loc="lower right")
     fig.suptitle(title)
-    fig.savefig(path, dpi=110)
+    atomic_save_figure(fig, path, dpi=110)
     return path
 
 
@@ -311,7 +314,7 @@ def write_demand(
     what = f"{run}'s best policy on {designs}"
     table = demand_table(records)
     markdown = out / f"{stem}.md"
-    markdown.write_text(f"Actuator demand of {what}; {episodes}.\n\n{table}\n\n{DEFINITION}\n")
+    atomic_write_text(markdown, f"Actuator demand of {what}; {episodes}.\n\n{table}\n\n{DEFINITION}\n")
     return DemandFiles(
         records=records,
         designs=designs,

@@ -14,6 +14,7 @@ from eacorl.codesign.sweep import FitnessGrid
 from eacorl.design.design_space import DesignSpace
 from eacorl.design.hardware import hardware_values
 from eacorl.report.runs import method_color, method_label, method_shown
+from eacorl.utils.atomic import atomic_save_figure
 
 
 def radar_figure(space: DesignSpace, designs: dict[str, np.ndarray], path: Path) -> Path:
@@ -59,7 +60,7 @@ def radar_figure(space: DesignSpace, designs: dict[str, np.ndarray], path: Path)
         ax.set_ylim(0, top)
         ax.set_title(f"Best designs: {factor} per group")
         ax.legend(fontsize=9)
-    fig.savefig(path, dpi=120)
+    atomic_save_figure(fig, path, dpi=120)
     return path
 
 
@@ -123,7 +124,7 @@ def heatmap_figure(
         f"Fitness of {method_label(method)}'s best policy over pairs of design groups\n"
         "(groups not on the axes held at its best design)"
     )
-    fig.savefig(path, dpi=110)
+    atomic_save_figure(fig, path, dpi=110)
     return path
 
 

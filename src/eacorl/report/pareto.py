@@ -19,6 +19,7 @@ from eacorl.codesign.fitness.success_then_return import SuccessThenReturn
 from eacorl.design.hardware import hardware_values
 from eacorl.evolution.pareto import non_dominated
 from eacorl.report.runs import Run, method_color, method_label
+from eacorl.utils.atomic import atomic_save_figure
 
 # A design succeeds at the success rate at which success-then-return counts it done.
 SUCCEEDS = SuccessThenReturn.THRESHOLD
@@ -98,7 +99,7 @@ def front_figure(run: Run, order: np.ndarray, original: float | None, path: Path
         f"(fitness {run.fitness_definition}; filled: success ≥ {SUCCEEDS})",
         fontsize=10,
     )
-    fig.savefig(path, dpi=110)
+    atomic_save_figure(fig, path, dpi=110)
     return path
 
 

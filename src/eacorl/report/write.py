@@ -29,6 +29,7 @@ from eacorl.report.stats import (
     summarise,
 )
 from eacorl.report.verify import verify_section
+from eacorl.utils.atomic import atomic_write_text
 
 
 def write_report(root: Path) -> Path:
@@ -291,5 +292,5 @@ def _finish(root: Path, lines: list[str], missing: list[str]) -> Path:
     lines += ["## Missing", ""]
     lines += [f"- {item}" for item in missing] if missing else ["Nothing: every figure and table is there."]
     path = root / "report.md"
-    path.write_text("\n".join(lines) + "\n")
+    atomic_write_text(path, "\n".join(lines) + "\n")
     return path
