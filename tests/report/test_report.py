@@ -65,6 +65,12 @@ def test_report_of_a_comparison(comparison: Path) -> None:
         left, right, within = cells.split(" | ")
         peaks = [float(c.split(";")[0]) for c in (left, right)]
         assert within == ("yes" if max(peaks) <= 1.1 else "**no**")
+    # The results table gives each method's J* as its seeds' median and quartiles (a mean of a fitness
+    # that ranks success first would be no seed's value).
+    for method, label in (("ea-corl", "EA-CoRL"), ("pt-ft", "PT-FT")):
+        best = [r.best_fitness for r in find_runs(comparison) if r.method == method]
+        q1, median, q3 = np.percentile(best, [25, 50, 75])
+        assert f"| {label} | 3 | {median:.3f} [{q1:.3f}, {q3:.3f}] | {min(best):.3f} | " in text
     # Without filmstrips the report says what is missing, and how to make it.
     assert "no filmstrip of EA-CoRL's best run: `eacorl play" in text
 

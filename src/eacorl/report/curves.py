@@ -39,13 +39,14 @@ def fitness_figure(groups: dict[str, list[Run]], path: Path) -> Path:
         n = min(len(c[0]) for c in curves)
         x = curves[0][0][:n]
         ys = np.array([c[1][:n] for c in curves])
-        mean = ys.mean(axis=0)
+        # Median and quartiles, not mean and std: a fitness that ranks success first (success-then-return)
+        # puts seeds a million apart, and a mean between them is no seed's curve.
+        q1, median, q3 = np.percentile(ys, [25, 50, 75], axis=0)
         label = f"{method_label(method)} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
-        ax.step(x, mean, where="post", color=method_color(method), label=label, linewidth=2)
+        ax.step(x, median, where="post", color=method_color(method), label=label, linewidth=2)
         if len(curves) > 1:
-            std = ys.std(axis=0, ddof=1)
-            ax.fill_between(x, mean - std, mean + std, step="post", color=method_color(method), alpha=0.2)
-    ax.set_title("Best fitness found vs designs evaluated (mean ± std over seeds)")
+            ax.fill_between(x, q1, q3, step="post", color=method_color(method), alpha=0.2)
+    ax.set_title("Best fitness found vs designs evaluated (median, band Q1 to Q3 over seeds)")
     ax.set_xlabel("designs evaluated (cumulative)")
     labels = fitness_labels([r for runs in groups.values() for r in runs if r.table])
     ax.set_ylabel(f"best-so-far fitness J*, lower is better\n({'; '.join(labels)})")

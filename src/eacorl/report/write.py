@@ -25,6 +25,7 @@ from eacorl.report.stats import (
     compare_methods,
     known_optimum,
     mean_std,
+    median_quartiles,
     statistics_section,
     summarise,
 )
@@ -126,13 +127,13 @@ def _runs_table(groups: dict[str, list[Run]], missing: list[str]) -> list[str]:
 
 def _results_table(summaries: dict, labels: list[str]) -> list[str]:
     lines = [
-        "| method | seeds | best fitness J* (mean ± std) | lowest J* | return of best design | "
+        "| method | seeds | best fitness J* median [Q1, Q3] | lowest J* | return of best design | "
         "success of best design | success in final generation |",
         "| --- | --- | --- | --- | --- | --- | --- |",
     ]
     for s in summaries.values():
         lines.append(
-            f"| {s.label} | {s.seeds} | {mean_std(s.best_fitness)} | {np.min(s.best_fitness):.3f} | "
+            f"| {s.label} | {s.seeds} | {median_quartiles(s.best_fitness)} | {np.min(s.best_fitness):.3f} | "
             f"{mean_std(s.best_return)} | {mean_std(s.best_success, 2)} | {mean_std(s.final_success, 2)} |"
         )
     lines += [
