@@ -443,10 +443,11 @@ class ActuatorModel:
       back-EMF on top of tau_max, as in `physical`: a current limit at +-tau_max (an actuator force range)
       drops MuJoCo's implicit derivative of the drive whenever it binds (measured; as the changelog of
       MuJoCo 4.1 says of a joint's actuatorfrcrange), and integrated explicitly the back-EMF tau_max /
-      qdot_max is unstable at a 5 ms step for large factors (RH5's knee at d = 4 ran to 5.8 qdot_max with
-      a force range). Unclipped, MuJoCo integrates the back-EMF implicitly, and MuJoCo Warp computes the
-      dcmotor (force and derivative) as C MuJoCo does: nothing of it is hand-written but its constants
-      (motor_constants). Fixed joints (in no group) keep the PD.
+      qdot_max is unstable at a 5 ms step for large factors (RH5's knee at d = 4 chatters at up to 6.2
+      qdot_max with a force range; benchmarks/current_limit.py). Unclipped, MuJoCo integrates the
+      back-EMF implicitly, and MuJoCo Warp computes the dcmotor (force and derivative) as C MuJoCo does:
+      nothing of it is hand-written but its constants (motor_constants). Fixed joints (in no group) keep
+      the PD.
     """
 
     name: str
