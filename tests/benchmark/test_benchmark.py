@@ -20,6 +20,7 @@ from eacorl.codesign.run_store import RunStore
 from eacorl.compare.jobs import run_job
 from eacorl.compare.pipeline import best_runs
 from eacorl.config import load_config, resolve_task
+from eacorl.config.schema import ConfigError
 from eacorl.report.runs import find_runs, read_table
 from eacorl.utils.checkpoint import RunFolderError
 
@@ -239,6 +240,69 @@ def test_one_core_runs_the_jobs_one_after_another(tmp_path: Path, capsys: pytest
         and "benchmark: [2/2] gearlift fixed seed 1" in printed
     )
     assert "benchmark: start" not in printed
+
+
+TWO_TASKS = {
+    "methods": ["fixed"],
+    "seeds": 2,
+    "tasks": [
+        {"task": "gearlift", "name": "first", "overrides": ONE_GENERATION},
+        {"task": "gearlift", "name": "second", "overrides": ONE_GENERATION},
+    ],
+}
+
+
+def test_each_task_is_reported_once_its_runs_are_done(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A task's report and the summary come as soon as its last job has finished, before the next task's
+    jobs (one core: in order); `--only` keeps the other tasks' reports in the summary."""
+    suite = _suite_file(tmp_path, TWO_TASKS)
+    out = tmp_path / "bench"
+    args = ["benchmark", suite, "--out", str(out), "--sweep-resolution", "0", "--no-filmstrip"]
+    assert main([*args, "--cores", "1"]) == 0
+    printed = capsys.readouterr().out
+    order = [
+        printed.index("benchmark: [2/4] first fixed seed 1"),
+        printed.index("benchmark: first: sweeps and report"),
+        printed.index("benchmark: [3/4] second fixed seed 0"),
+        printed.index("benchmark: second: sweeps and report"),
+    ]
+    assert order == sorted(order)
+    second = plan_task(load_suite(suite).tasks[1], out)
+    second_started = min((s.folder / "config.yaml").stat().st_mtime_ns for s in second)
+    assert (out / "first" / "report.md").stat().st_mtime_ns < second_started
+    summary = (out / "summary.md").read_text()
+    assert "](first/report.md)" in summary and "](second/report.md)" in summary
+
+    # Continuing one task alone rewrites the summary over both, since both have their report.
+    (out / "summary.md").unlink()
+    assert main([*args, "--only", "second"]) == 0
+    summary = (out / "summary.md").read_text()
+    assert summary.startswith("# Benchmark: first, second")
+    assert "](first/report.md)" in summary and "](second/report.md)" in summary
+
+
+def test_a_failed_report_does_not_stop_the_other_tasks(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import eacorl.benchmark.runner as runner
+
+    compare = runner.run_compare
+
+    def failing_first(specs, folder, *rest):  # type: ignore[no-untyped-def]
+        if folder.name == "first":
+            raise ConfigError("sweep of first: broken on purpose")
+        return compare(specs, folder, *rest)
+
+    monkeypatch.setattr(runner, "run_compare", failing_first)
+    out = tmp_path / "bench"
+    tasks = load_suite(_suite_file(tmp_path, TWO_TASKS)).tasks
+    with pytest.raises(RuntimeError, match="first: sweep of first: broken on purpose"):
+        run_benchmark(tasks, out, sweep_resolution=0, filmstrips=False, cores=1)
+    assert all(RunStore(s.folder).completed_generations() == 1 for t in tasks for s in plan_task(t, out))
+    assert (out / "second" / "report.md").is_file() and not (out / "first" / "report.md").exists()
+    assert "](second/report.md)" in (out / "summary.md").read_text()
 
 
 @pytest.mark.parametrize(

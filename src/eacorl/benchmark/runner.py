@@ -4,9 +4,10 @@ Each task is planned exactly as `eacorl compare` plans it, so DIR/<name> is a co
 report DIR/<name>` reads it, `eacorl compare` continues it). All tasks' unfinished runs go to the job runner
 together, so that the cores stay busy across tasks; where a task verifies, a run's job goes on, once the run
 is finished, to train the specialists of its best design (eacorl.specialists), so that each finished job
-leaves a seed complete. Then each task's comparison is run, which finds its runs finished and adds the
-sweeps, filmstrips and report; last, DIR/summary.md over all tasks. Statuses are read from the folders, so a
-killed benchmark continues where it was and never repeats a finished run or specialist.
+leaves a seed complete. As soon as a task's last job has finished, its comparison is run, which finds its
+runs finished and adds the sweeps, filmstrips and report, and DIR/summary.md is rewritten over every task
+reported so far: a suite that runs for days lands its results task by task. Statuses are read from the
+folders, so a killed benchmark continues where it was and never repeats a finished run or specialist.
 """
 
 from __future__ import annotations
@@ -50,7 +51,10 @@ def run_benchmark(
     sweep_resolution: int = 5,
     filmstrips: bool = True,
     cores: int | None = None,
+    summary_tasks: list[str] | None = None,
 ) -> BenchmarkResult:
+    """Run `tasks` into out/<name>; DIR/summary.md covers those of `summary_tasks` (default: `tasks`) that
+    have a report, rewritten after each task's report."""
     plans = {entry.name: plan_task(entry, out) for entry in tasks}
     budgets = {entry.name: entry.verify for entry in tasks}
     # Every folder of every task is checked before any work starts, so a config clash fails at once.
@@ -70,20 +74,46 @@ def run_benchmark(
             f"{counts['start']} to start{_specialists_line(specs, budgets[name], verified)}",
             flush=True,
         )
-    jobs = [
-        _job(name, spec, budgets[name])
+    pending = [
+        (name, spec)
         for name, specs in plans.items()
         for spec in specs
         if statuses[spec.folder] != "done"
         or any(status != "done" for status in verified.get(spec.folder, {}).values())
     ]
-    run_jobs_packed(jobs, ray_address, prefix="benchmark", cores=cores)
-    reports = {}
-    for name, specs in plans.items():
+    summarised = summary_tasks if summary_tasks is not None else list(plans)
+    reports: dict[str, Path] = {}
+    report_failures: list[str] = []
+
+    def report(name: str) -> None:
+        """The task's sweeps, filmstrips and report (its comparison, whose runs are all finished), then
+        the summary. A failure is reported with the others at the end, so that the other tasks go on."""
         print(f"benchmark: {name}: sweeps and report", flush=True)
-        result = run_compare(specs, out / name, ray_address, sweep_resolution, filmstrips)
-        reports[name] = result.report
-    summary = write_summary(out, list(plans))
+        try:
+            compared = run_compare(plans[name], out / name, ray_address, sweep_resolution, filmstrips)
+            reports[name] = compared.report
+            write_summary(out, [t for t in summarised if (out / t / "report.md").is_file()])
+        except Exception as err:  # any error of the task's sweeps or report, raised below
+            print(f"benchmark: {name}: the report FAILED: {err}", flush=True)
+            report_failures.append(f"{name}: {err}")
+
+    # A task is reported as soon as its last job has finished, while other tasks' jobs go on.
+    jobs_left = Counter(name for name, _ in pending)
+
+    def job_done(n: int) -> None:
+        name = pending[n][0]
+        jobs_left[name] -= 1
+        if jobs_left[name] == 0:
+            report(name)
+
+    jobs = [_job(name, spec, budgets[name]) for name, spec in pending]
+    run_jobs_packed(jobs, ray_address, prefix="benchmark", cores=cores, on_done=job_done)
+    for name in plans:
+        if name not in jobs_left:
+            report(name)
+    if report_failures:
+        raise RuntimeError("benchmark reports failed:\n" + "\n".join(report_failures))
+    summary = out / "summary.md"
     print(f"benchmark: summary of every task: {summary}", flush=True)
     specialists = {folder: status for run in verified.values() for folder, status in run.items()}
     return BenchmarkResult(statuses, specialists, reports, summary)

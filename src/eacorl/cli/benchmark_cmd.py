@@ -74,5 +74,6 @@ def benchmark(args: argparse.Namespace) -> int:
         args.sweep_resolution,
         filmstrips=not args.no_filmstrip,
         cores=args.cores,
+        summary_tasks=[entry.name for entry in suite.tasks],
     )
     return 0

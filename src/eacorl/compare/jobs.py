@@ -86,19 +86,27 @@ def execute_sweep(folder: Path, pairs: list[tuple[str, str]], resolution: int) -
     sweep(folder, ";".join(f"{a},{b}" for a, b in pairs), resolution)
 
 
-def run_jobs(jobs: list[Job], ray_address: str | None, prefix: str = "compare") -> list[Any]:
+# Called here, in the process that runs the jobs, with a job's index as soon as that job has succeeded.
+OnDone = Callable[[int], None]
+
+
+def run_jobs(
+    jobs: list[Job], ray_address: str | None, prefix: str = "compare", on_done: OnDone | None = None
+) -> list[Any]:
     """Results of the jobs in order: here, one after another, or as Ray tasks when ray_address is given;
     each progress line starts with `prefix:` (the command's name)."""
     if ray_address is None:
         results = []
-        for n, job in enumerate(jobs, 1):
-            print(f"{prefix}: [{n}/{len(jobs)}] {job.label}", flush=True)
+        for n, job in enumerate(jobs):
+            print(f"{prefix}: [{n + 1}/{len(jobs)}] {job.label}", flush=True)
             results.append(job.fn(*job.args))
+            if on_done is not None:
+                on_done(n)
         return results
-    return _run_on_ray(jobs, ray_address, prefix)
+    return _run_on_ray(jobs, ray_address, prefix, on_done)
 
 
-def _run_on_ray(jobs: list[Job], address: str, prefix: str) -> list[Any]:
+def _run_on_ray(jobs: list[Job], address: str, prefix: str, on_done: OnDone | None) -> list[Any]:
     try:
         import ray
     except ImportError:
@@ -132,6 +140,8 @@ def _run_on_ray(jobs: list[Job], address: str, prefix: str) -> list[Any]:
                 outcome = "FAILED"
             finished = len(jobs) - len(pending)
             print_finished(prefix, outcome, jobs[n].label, finished, len(jobs), started, took)
+            if outcome == "done" and on_done is not None:
+                on_done(n)
         if failed:
             raise RuntimeError("Ray jobs failed:\n" + "\n".join(failed))
         return results
@@ -162,16 +172,21 @@ def print_finished(
 
 
 def run_jobs_packed(
-    jobs: list[Job], ray_address: str | None, prefix: str = "compare", cores: int | None = None
+    jobs: list[Job],
+    ray_address: str | None,
+    prefix: str = "compare",
+    cores: int | None = None,
+    on_done: OnDone | None = None,
 ) -> list[Any]:
     """As run_jobs, but without Ray the jobs run several at once here too: in worker processes, packed onto
     this machine's cores (`cores`, default all) by their thread counts as Ray packs them, so that 1-thread
-    runs keep every core busy. A job of 0 threads (every core) runs alone."""
+    runs keep every core busy. A job of 0 threads (every core) runs alone. `on_done` runs here while the
+    other jobs go on in their workers; new jobs start once it returns."""
     if ray_address is not None:
-        return _run_on_ray(jobs, ray_address, prefix)
+        return _run_on_ray(jobs, ray_address, prefix, on_done)
     cores = cores or os.cpu_count() or 1
     if all(_cores_of(job, cores) == cores for job in jobs):
-        return run_jobs(jobs, None, prefix)  # one at a time anyway: no worker processes
+        return run_jobs(jobs, None, prefix, on_done)  # one at a time anyway: no worker processes
     results: list[Any] = [None] * len(jobs)
     failed: list[str] = []
     running: dict[Future, int] = {}
@@ -200,6 +215,8 @@ def run_jobs_packed(
                     outcome = "FAILED"
                 finished = len(jobs) - len(queue) - len(running)
                 print_finished(prefix, outcome, jobs[n].label, finished, len(jobs), started, took)
+                if outcome == "done" and on_done is not None:
+                    on_done(n)
     if failed:
         raise RuntimeError("jobs failed:\n" + "\n".join(failed))
     return results
