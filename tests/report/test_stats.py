@@ -149,3 +149,27 @@ def test_the_specialists_pairs_use_the_verified_seeds_alone_in_their_own_holm_fa
     assert "| EA-CoRL vs PT-FT | 3, 4 | 0.0 |" in text
     # J* is tested on all four seeds each.
     assert "| EA-CoRL vs PT-FT | 4, 4 |" in text
+
+
+def test_a_method_whose_seeds_share_one_design_is_flagged_in_the_specialists_tests() -> None:
+    """The original design's seeds all verify the same design with the same specialist seeds: the statistics
+    say that its specialist's J is one value counted once a seed; a method with designs of its own is not
+    flagged."""
+    fixed = dataclasses.replace(
+        _summary("fixed", [2.0, 2.1, 2.2], [[1.0, 1.0]] * 3), specialist_fitness=np.array([1.5, 1.5, 1.5])
+    )
+    found = dataclasses.replace(
+        _summary("ea-corl", [1.0, 1.1, 1.2], [[2.0, 1.5], [2.1, 1.4], [2.0, 1.5]]),
+        specialist_fitness=np.array([0.9, 1.0, 1.1]),
+    )
+    text = "\n".join(statistics_section([found, fixed], SPACE, None))
+    assert (
+        "fixed (original design): its 3 verified seeds share one best design, so their specialists are the "
+        "same runs and its specialist's J is one value repeated" in text
+    )
+    assert "EA-CoRL: its" not in text
+    # Without specialists there is no specialists' test, and nothing to flag.
+    bare = "\n".join(
+        statistics_section([_summary("ea-corl", [1.0, 1.1, 1.2]), _summary("fixed", [2.0] * 3)], SPACE, None)
+    )
+    assert "share one best design" not in bare

@@ -337,8 +337,29 @@ def statistics_section(
         verified = pair_tests(summaries, verified_specialist_fitness)
         if any(t.tested for t in verified):
             lines += _pairs_table(verified, "the specialist's J")
+            lines += _one_design_caveats(summaries)
             definitions.append(SPECIALIST_TEST_DEFINITION)
     return [*lines, "", "Definitions. " + " ".join(definitions), ""]
+
+
+def _one_design_caveats(summaries: list[MethodSummary]) -> list[str]:
+    """A line per method whose verified seeds all have one and the same best design (the original design's
+    `fixed`): their specialists are the same runs (same design, same specialist seeds), so the method's
+    specialist's J is one value repeated, and a test against it takes that one value for every seed."""
+    lines = []
+    for s in summaries:
+        if s.best_design is None or s.specialist_fitness is None:
+            continue
+        verified = ~np.isnan(s.specialist_fitness)
+        designs = s.best_design[verified]
+        if len(designs) >= 2 and np.all(designs == designs[0]):
+            lines.append(
+                f"{s.label}: its {len(designs)} verified seeds share one best design, so their specialists "
+                f"are the same runs and its specialist's J is one value repeated; a pair's test against it "
+                f"counts that value {len(designs)} times, so its p is smaller than one design's specialists "
+                "warrant."
+            )
+    return ["", *lines] if lines else []
 
 
 def _pairs_table(tests: list[PairTest], figure: str) -> list[str]:
