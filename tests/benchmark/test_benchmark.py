@@ -242,6 +242,24 @@ def test_one_core_runs_the_jobs_one_after_another(tmp_path: Path, capsys: pytest
     assert "benchmark: start" not in printed
 
 
+def test_the_fixed_seeds_train_their_one_designs_specialists_once(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    suite = {**TINY_SUITE, "methods": ["fixed"], "seeds": 3, "verify": {"iterations": 2, "seeds": 1}}
+    out = tmp_path / "bench"
+    tasks = load_suite(_suite_file(tmp_path, suite)).tasks
+    run_benchmark(tasks, out, sweep_resolution=0, filmstrips=False, cores=1)
+    assert capsys.readouterr().out.count("copied from") == 2
+    first, *others = (out / "gearlift" / "fixed" / f"seed_{k}" / "verify" for k in range(3))
+    (trained,) = [p for p in first.iterdir() if p.is_dir()]
+    assert not (trained / "copied_from.txt").exists()
+    for verify in others:
+        assert (verify / trained.name / "copied_from.txt").is_file()
+        assert read_table(verify / "verify.csv")["fitness"] == pytest.approx(
+            read_table(first / "verify.csv")["fitness"]
+        )
+
+
 TWO_TASKS = {
     "methods": ["fixed"],
     "seeds": 2,

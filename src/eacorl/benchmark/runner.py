@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -106,7 +107,8 @@ def run_benchmark(
         if jobs_left[name] == 0:
             report(name)
 
-    jobs = [_job(name, spec, budgets[name]) for name, spec in pending]
+    task_runs = {name: [s.folder for s in specs] for name, specs in plans.items()}
+    jobs = [_job(name, spec, budgets[name], task_runs[name]) for name, spec in pending]
     run_jobs_packed(jobs, ray_address, prefix="benchmark", cores=cores, on_done=job_done)
     for name in plans:
         if name not in jobs_left:
@@ -119,19 +121,21 @@ def run_benchmark(
     return BenchmarkResult(statuses, specialists, reports, summary)
 
 
-def run_and_verify(spec: RunSpec, budget: SpecialistBudget | None) -> Status:
+def run_and_verify(spec: RunSpec, budget: SpecialistBudget | None, task_runs: Sequence[Path] = ()) -> Status:
     """A suite's job: one run to its last generation, then, where its task verifies, the specialists of its
-    best design one after another in the same worker (their threads are the run's)."""
+    best design one after another in the same worker (their threads are the run's), each copied instead
+    where another of the task's runs (`task_runs`) has finished one of its config: the `fixed` method's
+    seeds share one design."""
     status = execute_run(spec)
     if budget is not None:
-        verify_best_here(spec.folder, budget.iterations, budget.seeds)
+        verify_best_here(spec.folder, budget.iterations, budget.seeds, task_runs)
     return status
 
 
-def _job(name: str, spec: RunSpec, budget: SpecialistBudget | None) -> Job:
+def _job(name: str, spec: RunSpec, budget: SpecialistBudget | None, task_runs: list[Path]) -> Job:
     job = run_job(spec)
     label = f"{name} {job.label}" + (" and its specialists" if budget is not None else "")
-    return dataclasses.replace(job, label=label, fn=run_and_verify, args=(spec, budget))
+    return dataclasses.replace(job, label=label, fn=run_and_verify, args=(spec, budget, task_runs))
 
 
 def specialist_statuses(run: Path, budget: SpecialistBudget) -> dict[Path, Status]:

@@ -32,6 +32,7 @@ from eacorl.specialists.plan import (
     specialist_cfg,
     specialist_specs,
 )
+from eacorl.specialists.reuse import copy_finished_twin
 from eacorl.specialists.summary import specialist_design, specialists, summary_rows, write_summary
 
 DEFAULT_SEEDS = 3  # specialist seeds, as compare's default
@@ -91,12 +92,19 @@ def best_design_specialists(run: str | Path, iterations: int | None, seeds: int)
     return source, specialist_specs(source, chosen_designs(source, [], original=False), seeds, budget)
 
 
-def verify_best_here(run: str | Path, iterations: int | None, seeds: int) -> Path:
+def verify_best_here(
+    run: str | Path, iterations: int | None, seeds: int, twins_in: Sequence[Path] = ()
+) -> Path:
     """Train the specialists of a finished run's best design one after another in this process (a
-    benchmark job's second half), skipping finished ones; RUN/verify/verify.csv."""
+    benchmark job's second half), skipping finished ones and copying those that a run of `twins_in` has
+    already trained (eacorl.specialists.reuse); RUN/verify/verify.csv."""
     source, specs = best_design_specialists(run, iterations, seeds)
     for spec in specs:
-        execute_run(spec)
+        twin = copy_finished_twin(spec, twins_in)
+        if twin is None:
+            execute_run(spec)
+        else:
+            print(f"verify: {spec.folder}: copied from {twin}, finished with its config", flush=True)
     return write_summary(source, summary_rows(source))
 
 

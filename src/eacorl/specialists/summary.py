@@ -38,8 +38,10 @@ COLUMNS = (
 
 
 def specialists(run: Path) -> list[Path]:
-    """The specialist run folders below RUN/verify, finished or not."""
-    return sorted(config.parent for config in verify_dir(run).glob("*/config.yaml"))
+    """The specialist run folders below RUN/verify, finished or not (not a copy under way, whose name
+    starts with a dot: eacorl.specialists.reuse)."""
+    folders = (config.parent for config in verify_dir(run).glob("*/config.yaml"))
+    return sorted(folder for folder in folders if not folder.name.startswith("."))
 
 
 def specialist_design(space: DesignSpace, cfg: RunCfg) -> np.ndarray:
