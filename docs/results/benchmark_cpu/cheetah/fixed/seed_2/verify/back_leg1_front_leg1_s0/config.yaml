@@ -1,0 +1,76 @@
+task: cheetah
+seed: 0
+device: cpu
+design:
+  robot: cheetah
+  bounds: null
+  actuator_model: motor
+  costs: []
+evolution:
+  population_size: 8
+  parents: 4
+  initial_mean: 0.333
+  initial_sigma: 0.3
+  generations: 1
+codesign:
+  method: fixed
+  optimizer: cmaes
+  fitness: mean-return
+  fitness_metric: null
+  fitness_metric_better: higher
+  base_iterations: 200
+  adaptation_iterations: 30
+  adaptation_learning_rate: 0.0003
+  pretrain_resample_interval: 50
+  penalty_curriculum_iterations: 0
+  fixed_design:
+    back_leg: 1.0
+    front_leg: 1.0
+  objectives:
+  - fitness
+ppo:
+  num_steps_per_env: 24
+  learning_rate: 0.001
+  schedule: adaptive
+  desired_kl: 0.01
+  num_learning_epochs: 4
+  num_mini_batches: 4
+  clip_param: 0.2
+  gamma: 0.99
+  lam: 0.95
+  entropy_coef: 0.002
+  value_loss_coef: 1.0
+  max_grad_norm: 1.0
+  init_noise_std: 0.5
+  actor_hidden_dims:
+  - 64
+  - 64
+  critic_hidden_dims:
+  - 64
+  - 64
+  design_encoder_dims:
+  - 16
+  design_latent_dim: 4
+  activation: elu
+  empirical_normalization: true
+  torch_threads: 1
+  update_torch_threads: 1
+env:
+  num_envs: 128
+  num_threads: 1
+  decimation: 5
+  episode_length_s: 5.0
+sim:
+  backend: auto
+  nconmax: null
+  njmax: null
+task_cfg:
+  rewards:
+    forward: 1.0
+    torque: -1.0e-05
+    action_rate: -0.01
+  init_joint_noise: 0.1
+  action_scale: 0.5
+  velocity_scale: 2.0
+  clip_actions: 4.0
+  success_distance: 20.0
