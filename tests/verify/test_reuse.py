@@ -11,7 +11,6 @@ from tiny_runs import ONE_GENERATION
 
 import eacorl
 from eacorl.codesign.run_store import RunStore
-from eacorl.compare import jobs
 from eacorl.config import load_config
 from eacorl.report.runs import read_table
 from eacorl.report.verify import summary_path, verify_dir
@@ -36,29 +35,15 @@ def fixed_runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     return runs[0], runs[1]
 
 
-@pytest.fixture
-def trained(monkeypatch: pytest.MonkeyPatch) -> list[Path]:
-    """The specialist folders that trained (every one goes through `resume`)."""
-    calls: list[Path] = []
-    real = jobs.resume
-
-    def counting(folder: Path, *args: object, **kwargs: object) -> object:
-        calls.append(Path(folder))
-        return real(folder, *args, **kwargs)
-
-    monkeypatch.setattr(jobs, "resume", counting)
-    return calls
-
-
 def _fresh(run: Path) -> Path:
     shutil.rmtree(verify_dir(run), ignore_errors=True)
     return run
 
 
-def test_a_finished_twin_is_copied_and_equals_training_it(fixed_runs, trained, capsys) -> None:
+def test_a_finished_twin_is_copied_and_equals_training_it(fixed_runs, resume_calls, capsys) -> None:
     first, second = fixed_runs
     verify_best_here(_fresh(second), ITERATIONS, 2, [first, second])
-    assert trained == []
+    assert resume_calls == []
     assert "copied from" in capsys.readouterr().out
     copies = specialists(second)
     assert [c.name for c in copies] == [s.name for s in specialists(first)]
@@ -70,7 +55,7 @@ def test_a_finished_twin_is_copied_and_equals_training_it(fixed_runs, trained, c
 
     # What the copy stands for: the same specialists trained here give the same bits and the same fitness.
     verify_best_here(_fresh(second), ITERATIONS, 2)
-    assert sorted(trained) == sorted(verify_dir(second) / c.name for c in copies)
+    assert sorted(resume_calls) == [c.name for c in copies]
     retrained = read_table(summary_path(second))
     assert list(retrained["fitness"]) == list(copied["fitness"])
     for folder in specialists(second):
@@ -78,15 +63,15 @@ def test_a_finished_twin_is_copied_and_equals_training_it(fixed_runs, trained, c
         assert (folder / "policy.onnx").read_bytes() == (twin / "policy.onnx").read_bytes()
 
 
-def test_a_twin_of_another_budget_is_trained_not_copied(fixed_runs, trained) -> None:
+def test_a_twin_of_another_budget_is_trained_not_copied(fixed_runs, resume_calls) -> None:
     first, second = fixed_runs
     verify_best_here(_fresh(second), ITERATIONS + 1, 1, [first])
     (folder,) = specialists(second)
-    assert trained == [folder] and not (folder / COPIED_FROM).exists()
+    assert resume_calls == [folder.name] and not (folder / COPIED_FROM).exists()
     assert read_table(summary_path(second))["iterations"][0] == ITERATIONS + 1
 
 
-def test_a_twin_being_written_is_trained_not_copied(fixed_runs, trained) -> None:
+def test_a_twin_being_written_is_trained_not_copied(fixed_runs, resume_calls) -> None:
     first, second = fixed_runs
     twin = specialists(first)[0]
     writer = FolderLock(twin)
@@ -95,16 +80,16 @@ def test_a_twin_being_written_is_trained_not_copied(fixed_runs, trained) -> None
         verify_best_here(_fresh(second), ITERATIONS, 2, [first])
     finally:
         writer.release()
-    assert trained == [verify_dir(second) / twin.name]
+    assert resume_calls == [twin.name]
     assert [(f / COPIED_FROM).exists() for f in specialists(second)] == [False, True]
 
 
-def test_a_killed_copy_is_no_specialist_and_is_cleared(fixed_runs, trained) -> None:
+def test_a_killed_copy_is_no_specialist_and_is_cleared(fixed_runs, resume_calls) -> None:
     first, second = fixed_runs
     name = specialists(first)[0].name
     staging = verify_dir(_fresh(second)) / f"{STAGING_PREFIX}{name}.99999"
     shutil.copytree(verify_dir(first) / name, staging)  # as a copy killed before its rename leaves it
     assert specialists(second) == []
     verify_best_here(second, ITERATIONS, 2, [first])
-    assert trained == [] and not staging.exists()
+    assert resume_calls == [] and not staging.exists()
     assert len(read_table(summary_path(second))["fitness"]) == 2

@@ -14,7 +14,6 @@ import eacorl
 from eacorl.cli.main import main
 from eacorl.codesign.methods import method_named
 from eacorl.codesign.run_store import RunStore
-from eacorl.compare import jobs
 from eacorl.config import load_config, load_run_config, save_config
 from eacorl.config.schema import ConfigError
 from eacorl.design import design_map_of
@@ -51,20 +50,6 @@ def verified(tmp_path_factory: pytest.TempPathFactory, optimum: str) -> VerifyRe
     run = tmp_path_factory.mktemp("verify") / "run"
     eacorl.start(load_config("gearlift", "default", overrides=SOURCE), run)
     return eacorl.verify(run, [optimum, FAR], iterations=ITERATIONS, seeds=2)
-
-
-@pytest.fixture
-def resume_calls(monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    """The specialist folders that trained (every one, started or continued, goes through `resume`)."""
-    calls: list[str] = []
-    real = jobs.resume
-
-    def spy(run):
-        calls.append(Path(run).name)
-        return real(run)
-
-    monkeypatch.setattr(jobs, "resume", spy)
-    return calls
 
 
 def _median(table, design: str) -> float:

@@ -17,10 +17,7 @@ import shutil
 from collections.abc import Sequence
 from pathlib import Path
 
-from eacorl.codesign.run_store import RunStore
 from eacorl.compare.plan import RunSpec, run_status
-from eacorl.config import load_run_config
-from eacorl.config.loader import config_to_yaml
 from eacorl.config.schema import ConfigError
 from eacorl.report.verify import verify_dir
 from eacorl.utils.atomic import atomic_write_text
@@ -35,12 +32,12 @@ def copy_finished_twin(spec: RunSpec, runs: Sequence[Path]) -> Path | None:
     folders; the folder copied, or None where there is none (or spec.folder is already begun)."""
     if spec.folder.exists() and any(spec.folder.iterdir()):
         return None
-    wanted = config_to_yaml(spec.cfg)
     for run in runs:
         twin = verify_dir(run) / spec.folder.name
-        if twin.resolve() == spec.folder.resolve() or not _same_config(twin, wanted):
-            continue
-        if run_status(RunSpec(spec.method, spec.seed, twin, spec.cfg)) != "done":
+        try:  # run_status compares the twin's saved config with spec's, and raises where they differ
+            if run_status(RunSpec(spec.method, spec.seed, twin, spec.cfg)) != "done":
+                continue
+        except ConfigError:  # another config, or one this version cannot read: no twin
             continue
         lock = FolderLock(twin)
         try:
@@ -53,16 +50,6 @@ def copy_finished_twin(spec: RunSpec, runs: Sequence[Path]) -> Path | None:
             lock.release()
         return twin
     return None
-
-
-def _same_config(folder: Path, wanted: str) -> bool:
-    config = RunStore(folder).config_path
-    if not config.is_file():
-        return False
-    try:
-        return config_to_yaml(load_run_config(config)) == wanted
-    except ConfigError:  # a folder this version cannot read is no twin
-        return False
 
 
 def _copy_whole(source: Path, target: Path) -> None:
