@@ -152,6 +152,8 @@ def test_an_export_keeps_the_finished_results_and_a_copy_of_it_continues_the_sui
     capsys.readouterr()
     assert main(["resume", str(pruned)]) == 2  # starting it over would lose the results kept
     assert "holds results up to generation 1 but no checkpoint" in capsys.readouterr().err
+    assert main(["play", str(pruned), "--demand"]) == 2  # nor is there a policy to play
+    assert "has its results (best.json) but no checkpoints" in capsys.readouterr().err
 
     copy = tmp_path / "continued"
     shutil.copytree(dest, copy)

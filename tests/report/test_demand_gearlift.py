@@ -11,11 +11,14 @@ import csv
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 from matplotlib import image
 from tiny_runs import ONE_GENERATION
 
 from eacorl.cli.main import main
+from eacorl.play.demand import record_demand
+from eacorl.report.demand import joint_demand
 from eacorl.report.write import write_report
 
 
@@ -68,3 +71,14 @@ def test_the_report_shows_the_demand_of_the_best_policy(run: Path) -> None:
     for name in ("demand_ea-corl_torque_speed.png", "demand_ea-corl_timeline.png"):
         assert f"(figures/{name})" in section
         _assert_real_png(run / "figures" / name)
+
+
+def test_the_peak_speed_is_over_the_physics_substeps(run: Path) -> None:
+    (record,) = record_demand(run, original=False)
+    steps, episodes, substeps, joints = record.qd_substeps.shape
+    assert (steps, episodes, joints) == record.qd.shape and substeps > 1
+    # The last substep is the state the policy step ends in; the ones before it are the motion between.
+    assert np.array_equal(record.qd_substeps[:, :, -1], record.qd)
+    assert not np.allclose(record.qd_substeps[:, :, 0], record.qd)
+    at_steps = np.where(record.valid[..., None], np.abs(record.qd), 0.0).max(axis=(0, 1)) / record.qd_max
+    assert np.all(joint_demand(record).peak_speed >= at_steps)

@@ -33,6 +33,7 @@ def _record(space: DesignSpace, torque: np.ndarray, qd: np.ndarray, valid: np.nd
         design=np.array([2.0, 1.0]),
         torque=torque,
         qd=qd,
+        qd_substeps=np.stack([qd / 2, qd], axis=2),  # two substeps a step, the last the step's own
         valid=valid,
         tau_max=TAU_MAX,
         qd_max=QD_MAX,
@@ -128,5 +129,16 @@ def test_peak_speed_table_tells_braking_from_motoring(record: DemandRecord) -> N
     # The arm group has a1 and a2: 12 valid steps, one over the limit, a2's peak 5 / 4.
     assert brakes == "| brakes | 1.25; 8.3% (100%) | 0.00; 0.0% (–) | **no** |"
     assert drives == "| drives | 1.25; 8.3% (0%) | 0.00; 0.0% (–) | **no** |"
-    within = dataclasses.replace(record, qd=record.qd / 2)
+    within = dataclasses.replace(record, qd=record.qd / 2, qd_substeps=record.qd_substeps / 2)
     assert peak_speed_table({"slow": within}).splitlines()[-1].endswith("| yes |")
+
+
+def test_a_speed_peak_between_policy_steps_counts(record: DemandRecord) -> None:
+    substeps = record.qd_substeps.copy()
+    substeps[1, 0, 0, 0] = -3.0  # a1 (qd_max 2) at 1.5 x its limit mid-step; the step itself ends at 0
+    substeps[2, 1, 0, 2] = 9.0  # l1, after episode 2's end: not counted
+    spiky = dataclasses.replace(record, qd_substeps=substeps)
+    assert joint_demand(spiky).peak_speed == pytest.approx([1.5, 1.25, 0.0])
+    assert joint_demand(spiky).at_speed_limit == pytest.approx(joint_demand(record).at_speed_limit)
+    (row,) = peak_speed_table({"spiky": spiky}).splitlines()[2:]
+    assert row.startswith("| spiky | 1.50; 8.3% (")

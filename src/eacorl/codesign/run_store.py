@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from eacorl.codesign.state import LoopState
+from eacorl.config.schema import ConfigError
 from eacorl.evolution.legacy import load_format0
 from eacorl.evolution.optimizer import STATE_FILE, DesignSearch
 from eacorl.rl.types import Policy, PolicyTrainer
@@ -77,6 +78,20 @@ class RunStore:
     def latest_checkpoint(self) -> Path | None:
         done = self.committed()
         return done[-1] if done else None
+
+    def best_policy_checkpoint(self, command: str) -> Path:
+        """The newest checkpoint with the best policy (best.pt) beside best.json, or a ConfigError for
+        `command` that tells a run that has none yet from one whose checkpoints were left out (an export)."""
+        checkpoint = self.latest_checkpoint()
+        if checkpoint is not None and (checkpoint / "best.pt").exists() and self.best_path.exists():
+            return checkpoint
+        if checkpoint is None and self.best_path.exists():
+            raise ConfigError(
+                f"{command}: run '{self.root}' has its results (best.json) but no checkpoints, so no policy "
+                f"to run: an export keeps them for each method's best run only; {self.onnx_path.name} holds "
+                "the best policy for deployment"
+            )
+        raise ConfigError(f"{command}: run '{self.root}' has no completed generation with a best policy yet")
 
     def completed_generations(self) -> int:
         """Generations of the checkpoint a resumed run continues from (0: none yet, or PT-FT's pre-training

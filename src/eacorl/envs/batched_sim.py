@@ -55,8 +55,11 @@ class BatchedSim:
         self._contact_cols = robot.contact_sensor_adr[:, None] + np.arange(3)
         # Preallocated rollout buffers: rollout writes every substep; only the last is kept.
         self._control = np.zeros((num_envs, decimation, m.nu))
-        self._state_out = np.empty((num_envs, decimation, self.nstate))
+        self._state_out = np.zeros((num_envs, decimation, self.nstate))
         self._sensor_out = np.empty((num_envs, decimation, m.nsensordata))
+        # [N, decimation, nv] the last step's velocity after each substep: what a policy-step sample misses
+        # (a joint's peak speed between two policy steps), for the actuator demand of playback.
+        self.substep_qvel = torch.from_numpy(self._state_out)[:, :, self._qvel]
         self.set_designs(robot.space.original()[None, :])
 
     def set_designs(self, designs: np.ndarray) -> None:

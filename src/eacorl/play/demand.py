@@ -3,7 +3,8 @@
 Each design runs one deterministic (mean-action) episode of the evaluation's length on every environment
 of a PlaySession, all from the same start states (the env is reseeded before each design), so that the
 designs compare episode for episode. The per-step figures come from the env's own Frame, which it hands
-the task after every policy step; a stand-in task keeps a copy of each (_FrameTap).
+the task after every policy step; a stand-in task keeps a copy of each (_FrameTap), and the joint speeds
+after each physics substep of that step from the CPU backend that playback runs on (BatchedSim).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 import torch
 
 from eacorl.design.design_space import DesignSpace
+from eacorl.envs.batched_sim import BatchedSim
 from eacorl.envs.task import Frame, Task
 from eacorl.play.session import PlaySession
 
@@ -29,6 +31,9 @@ class DemandRecord:
     design: np.ndarray  # [G] factors
     torque: np.ndarray  # [T, E, J] drive torque: the PD torque clipped to +-tau_max (Frame.torque)
     qd: np.ndarray  # [T, E, J] joint speed
+    # [T, E, D, J] joint speed after each of the D physics substeps of each policy step (the last is qd):
+    # a peak between two policy steps, which qd alone misses
+    qd_substeps: np.ndarray
     valid: np.ndarray  # [T, E] bool: the step belongs to the episode (False after an early termination)
     tau_max: np.ndarray  # [J] this design's torque limit
     qd_max: np.ndarray  # [J] this design's speed limit (the no-load speed with the physical model)
@@ -63,7 +68,7 @@ def record_demand(
         if not original:
             del designs["original"]
     env = session.env
-    tap = _FrameTap(env.task)
+    tap = _FrameTap(env.task, env.sim)
     env.task = tap
     try:
         return [_record(session, tap, d, label) for label, d in designs.items()]
@@ -94,6 +99,7 @@ def _record(session: PlaySession, tap: _FrameTap, design: np.ndarray, label: str
         design=design,
         torque=per_step["torque"],
         qd=per_step["qd"],
+        qd_substeps=per_step["qd_substeps"],
         valid=np.stack(valid),
         tau_max=limits.torque[0],
         qd_max=limits.velocity[0],
@@ -114,8 +120,10 @@ class _FrameTap:
     finished, so the tap also sees each episode's last step; everything else goes to the task itself.
     """
 
-    def __init__(self, task: Task) -> None:
+    def __init__(self, task: Task, sim: BatchedSim) -> None:
         self.task = task
+        self._sim = sim
+        self._dof_adr = sim.robot.dof_adr
         self._last: dict[str, np.ndarray] | None = None
         # The chin-up's load on the robot's other parts: what says whether the hands alone lift it.
         self._bar_load = getattr(task, "body_bar_load", None)
@@ -128,6 +136,7 @@ class _FrameTap:
         self._last = {
             "torque": _numpy(frame.torque).copy(),
             "qd": _numpy(frame.qd).copy(),
+            "qd_substeps": _numpy(self._sim.substep_qvel[:, :, self._dof_adr]),  # indexing copies
             "contact_force": np.linalg.norm(_numpy(frame.contact_force), axis=-1),
         }
         if self._bar_load is not None:

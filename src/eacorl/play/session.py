@@ -19,7 +19,6 @@ import torch
 
 from eacorl.codesign.run_store import RunStore
 from eacorl.config import load_run_config, resolve_task
-from eacorl.config.schema import ConfigError
 from eacorl.design import design_map_of
 from eacorl.design.design_space import DesignSpace
 from eacorl.envs import make_env
@@ -32,9 +31,7 @@ class PlaySession:
     def __init__(self, run: Path, design: np.ndarray | None = None, seed: int | None = None) -> None:
         cfg = load_run_config(run / "config.yaml")
         store = RunStore(run)
-        checkpoint = store.latest_checkpoint()
-        if checkpoint is None or not (checkpoint / "best.pt").exists() or not store.best_path.exists():
-            raise ConfigError(f"play: run '{run}' has no completed generation with a best policy yet")
+        checkpoint = store.best_policy_checkpoint("play")
         # Built once: what playback changes below (device, backend, num_envs) is no part of the design map.
         design_map = design_map_of(cfg)
         self.space: DesignSpace = design_map.space

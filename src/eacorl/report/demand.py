@@ -5,8 +5,8 @@ For the original design and the best (or a given) one, from the same start state
   +-tau_max(d), +-qdot_max(d) and, with the physical actuator model, the torque-speed lines
   tau = +-tau_max - (tau_max / qdot_max) qdot, on which the delivered torque sits while the drive saturates;
   both designs side by side on the same axes, in units of the original design's limits;
-- a table per joint: peak and RMS torque and peak speed as fractions of the design's limits, and the share
-  of the steps at a limit (DEFINITION);
+- a table per joint: peak and RMS torque and peak speed (over the physics substeps) as fractions of the
+  design's limits, and the share of the steps at a limit (DEFINITION);
 - one episode over time: each group's |tau| / tau_max and |qdot| / qdot_max (its most loaded joint),
   beside the task's contact forces (the chin-up's bar forces and the bar's load on the body).
 
@@ -35,7 +35,8 @@ DEFINITION = (
     "the steps); speed is |q̇| / q̇_max(d). A step is at the torque limit when |τ| ≥ "
     f"{1 - AT_LIMIT:.0%} of τ_max(d) (the drive saturates; with the physical actuator model the delivered "
     f"torque is then on the torque–speed line), at the speed limit when |q̇| ≥ {1 - AT_LIMIT:.0%} of "
-    "q̇_max(d); the shares are of all policy steps of all episodes."
+    "q̇_max(d); the shares are of all policy steps of all episodes. The peak speed is over every physics "
+    "substep of those steps, where a speed can peak between two policy steps."
 )
 _COLUMNS = (  # JointDemand field, table header, format
     ("peak_torque", "peak τ", "{:.2f}"),
@@ -53,7 +54,7 @@ class JointDemand:
     peak_torque: np.ndarray  # max |tau| / tau_max
     rms_torque: np.ndarray  # sqrt(mean((tau / tau_max)^2))
     at_torque_limit: np.ndarray  # share of steps with |tau| >= (1 - AT_LIMIT) tau_max
-    peak_speed: np.ndarray  # max |qd| / qd_max
+    peak_speed: np.ndarray  # max |qd| / qd_max over the physics substeps
     at_speed_limit: np.ndarray  # share of steps with |qd| >= (1 - AT_LIMIT) qd_max
 
 
@@ -63,6 +64,7 @@ def joint_demand(record: DemandRecord) -> JointDemand:
     steps = record.valid.sum()
     torque = np.abs(record.torque) / record.tau_max
     speed = np.abs(record.qd) / record.qd_max
+    substep_speed = _substep_peak_speed(record)
 
     def peak(x: np.ndarray) -> np.ndarray:
         return np.where(valid, x, 0.0).max(axis=(0, 1))
@@ -74,9 +76,14 @@ def joint_demand(record: DemandRecord) -> JointDemand:
         peak_torque=peak(torque),
         rms_torque=np.sqrt(mean(torque**2)),
         at_torque_limit=mean(torque >= 1 - AT_LIMIT),
-        peak_speed=peak(speed),
+        peak_speed=peak(substep_speed),
         at_speed_limit=mean(speed >= 1 - AT_LIMIT),
     )
+
+
+def _substep_peak_speed(record: DemandRecord) -> np.ndarray:
+    """[T, E, J] each policy step's largest |q̇| / q̇_max(d) over its physics substeps."""
+    return np.abs(record.qd_substeps).max(axis=2) / record.qd_max
 
 
 def demand_table(records: list[DemandRecord]) -> str:
@@ -94,10 +101,10 @@ def demand_table(records: list[DemandRecord]) -> str:
 
 def peak_speed_table(records: dict[str, DemandRecord]) -> str:
     """Markdown: one row per labelled record (a seed's best policy on its best design); per driving group,
-    the peak |q̇| / q̇_max(d) of its joints, the share of its joints' steps above q̇_max(d), and how many of
-    those the drive brakes (delivered torque against the motion: the load back-drives it, which a motor
-    drive allows; one driving the joint past its no-load speed would be motoring). Last, whether every
-    group's peak is within SPEED_BOUND."""
+    the peak |q̇| / q̇_max(d) of its joints over the physics substeps, the share of its joints' policy steps
+    above q̇_max(d), and how many of those the drive brakes (delivered torque against the motion: the load
+    back-drives it, which a motor drive allows; one driving the joint past its no-load speed would be
+    motoring). Last, whether every group's peak is within SPEED_BOUND."""
     space = next(iter(records.values())).space
     groups = _driving_groups(space)
     header = ["run", *(f"{_group_name(space, g)}: peak q̇; above q̇_max (braking)" for g, _ in groups)]
@@ -108,9 +115,10 @@ def peak_speed_table(records: dict[str, DemandRecord]) -> str:
         valid = np.broadcast_to(record.valid[..., None], speed.shape)
         above = valid & (speed > 1.0)
         braking = above & (record.output_torque * record.qd < 0)
+        substep_speed = _substep_peak_speed(record)
         cells, within = [], True
         for _, joints in groups:
-            peak = float(speed[..., joints][valid[..., joints]].max())
+            peak = float(substep_speed[..., joints][valid[..., joints]].max())
             count = int(above[..., joints].sum())
             share = count / valid[..., joints].sum()
             brakes = f"{braking[..., joints].sum() / count:.0%}" if count else "–"

@@ -127,9 +127,7 @@ def sweep(run: str | Path, grid: str = "all", resolution: int = SWEEP_RESOLUTION
     folder = Path(run)
     cfg = load_run_config(folder / "config.yaml")
     store = RunStore(folder)
-    checkpoint = store.latest_checkpoint()
-    if checkpoint is None or not (checkpoint / "best.pt").exists():
-        raise ConfigError(f"sweep: run '{folder}' has no completed generation with a best policy yet")
+    checkpoint = store.best_policy_checkpoint("sweep")
     design_map = design_map_of(cfg)
     space = design_map.space
     pairs = parse_pairs(space, grid)
