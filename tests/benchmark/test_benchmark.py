@@ -276,7 +276,8 @@ def test_each_task_is_reported_once_its_runs_are_done(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """A task's report and the summary come as soon as its last job has finished, before the next task's
-    jobs (one core: in order); `--only` keeps the other tasks' reports in the summary."""
+    jobs (one core: in order); `--only` keeps the other tasks' reports in the summary; a task finished and
+    reported before the benchmark began keeps its report."""
     suite = _suite_file(tmp_path, TWO_TASKS)
     out = tmp_path / "bench"
     args = ["benchmark", suite, "--out", str(out), "--sweep-resolution", "0", "--no-filmstrip"]
@@ -295,9 +296,14 @@ def test_each_task_is_reported_once_its_runs_are_done(
     summary = (out / "summary.md").read_text()
     assert "](first/report.md)" in summary and "](second/report.md)" in summary
 
-    # Continuing one task alone rewrites the summary over both, since both have their report.
+    # Continuing one task alone rewrites the summary over both, since both have their report; the task,
+    # finished and reported, keeps its report (an export may have taken the checkpoints it was made from).
     (out / "summary.md").unlink()
+    written = (out / "second" / "report.md").stat().st_mtime_ns
+    capsys.readouterr()
     assert main([*args, "--only", "second"]) == 0
+    assert "benchmark: second: every run was finished and reported" in capsys.readouterr().out
+    assert (out / "second" / "report.md").stat().st_mtime_ns == written
     summary = (out / "summary.md").read_text()
     assert summary.startswith("# Benchmark: first, second")
     assert "](first/report.md)" in summary and "](second/report.md)" in summary

@@ -6,8 +6,10 @@ together, so that the cores stay busy across tasks; where a task verifies, a run
 is finished, to train the specialists of its best design (eacorl.specialists), so that each finished job
 leaves a seed complete. As soon as a task's last job has finished, its comparison is run, which finds its
 runs finished and adds the sweeps, filmstrips and report, and DIR/summary.md is rewritten over every task
-reported so far: a suite that runs for days lands its results task by task. Statuses are read from the
-folders, so a killed benchmark continues where it was and never repeats a finished run or specialist.
+reported so far: a suite that runs for days lands its results task by task. A task that was finished and
+reported before the benchmark began keeps its report (`eacorl report DIR/<name>` rewrites it). Statuses are
+read from the folders, so a killed benchmark continues where it was and never repeats a finished run or
+specialist.
 """
 
 from __future__ import annotations
@@ -84,6 +86,7 @@ def run_benchmark(
     ]
     summarised = summary_tasks if summary_tasks is not None else list(plans)
     reports: dict[str, Path] = {}
+    written: list[str] = []  # tasks reported by this call
     report_failures: list[str] = []
 
     def report(name: str) -> None:
@@ -94,6 +97,7 @@ def run_benchmark(
             compared = run_compare(plans[name], out / name, ray_address, sweep_resolution, filmstrips)
             reports[name] = compared.report
             write_summary(out, [t for t in summarised if (out / t / "report.md").is_file()])
+            written.append(name)
         except Exception as err:  # any error of the task's sweeps or report, raised below
             print(f"benchmark: {name}: the report FAILED: {err}", flush=True)
             report_failures.append(f"{name}: {err}")
@@ -111,11 +115,21 @@ def run_benchmark(
     jobs = [_job(name, spec, budgets[name], task_runs[name]) for name, spec in pending]
     run_jobs_packed(jobs, ray_address, prefix="benchmark", cores=cores, on_done=job_done)
     for name in plans:
-        if name not in jobs_left:
+        if name in jobs_left:
+            continue
+        kept = out / name / "report.md"
+        if kept.is_file():
+            # Written when its runs finished, from folders that may since have lost their checkpoints to an
+            # export: rewriting it from those would drop what needs a policy (demand, speed checks).
+            print(f"benchmark: {name}: every run was finished and reported: {kept} kept", flush=True)
+            reports[name] = kept
+        else:
             report(name)
     if report_failures:
         raise RuntimeError("benchmark reports failed:\n" + "\n".join(report_failures))
     summary = out / "summary.md"
+    if not written:  # else the last report wrote it, over every task reported by then
+        write_summary(out, [t for t in summarised if (out / t / "report.md").is_file()])
     print(f"benchmark: summary of every task: {summary}", flush=True)
     specialists = {folder: status for run in verified.values() for folder, status in run.items()}
     return BenchmarkResult(statuses, specialists, reports, summary)
