@@ -89,6 +89,12 @@ def run_benchmark(
     written: list[str] = []  # tasks reported by this call
     report_failures: list[str] = []
 
+    def report_file(name: str) -> Path:
+        return out / name / "report.md"
+
+    def summarise() -> None:
+        write_summary(out, [t for t in summarised if report_file(t).is_file()])
+
     def report(name: str) -> None:
         """The task's sweeps, filmstrips and report (its comparison, whose runs are all finished), then
         the summary. A failure is reported with the others at the end, so that the other tasks go on."""
@@ -96,7 +102,7 @@ def run_benchmark(
         try:
             compared = run_compare(plans[name], out / name, ray_address, sweep_resolution, filmstrips)
             reports[name] = compared.report
-            write_summary(out, [t for t in summarised if (out / t / "report.md").is_file()])
+            summarise()
             written.append(name)
         except Exception as err:  # any error of the task's sweeps or report, raised below
             print(f"benchmark: {name}: the report FAILED: {err}", flush=True)
@@ -117,7 +123,7 @@ def run_benchmark(
     for name in plans:
         if name in jobs_left:
             continue
-        kept = out / name / "report.md"
+        kept = report_file(name)
         if kept.is_file():
             # Written when its runs finished, from folders that may since have lost their checkpoints to an
             # export: rewriting it from those would drop what needs a policy (demand, speed checks).
@@ -129,7 +135,7 @@ def run_benchmark(
         raise RuntimeError("benchmark reports failed:\n" + "\n".join(report_failures))
     summary = out / "summary.md"
     if not written:  # else the last report wrote it, over every task reported by then
-        write_summary(out, [t for t in summarised if (out / t / "report.md").is_file()])
+        summarise()
     print(f"benchmark: summary of every task: {summary}", flush=True)
     specialists = {folder: status for run in verified.values() for folder, status in run.items()}
     return BenchmarkResult(statuses, specialists, reports, summary)
