@@ -6,8 +6,8 @@ between home +- 1 rad, with and without a force range of +-tau_max(d) on the dri
 The robot hangs from the bar by the chin-up model's grip; every other joint holds its home pose. Prints,
 per variant, the knees' speed as a multiple of qdot_max(d): its peak over every physics step, its peak over
 the steps but the first after each switch of the target, and the share of steps above 1.1 qdot_max(d); and
-the drive's peak torque (the actuator force) as a multiple of tau_max(d). The README's account of the
-actuator models quotes these figures.
+the drive's peak torque (the actuator force) as a multiple of tau_max(d). docs/concepts/actuators.md quotes
+these figures.
 """
 
 from __future__ import annotations

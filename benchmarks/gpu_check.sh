@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Every GPU figure of the README in one run, for a machine with a CUDA GPU (GPU time is short: prepared here,
-# run as one command). Installs the warp extra into the current environment (a CUDA build of torch must be
-# there already), then prints, each under its own heading:
+# Every GPU figure of docs/howto/gpu.md in one run, for a machine with a CUDA GPU (GPU time is short:
+# prepared here, run as one command). Installs the warp extra into the current environment (a CUDA build
+# of torch must be there already), then prints, each under its own heading:
 #   1. the card (nvidia-smi) and what `sim.backend=auto` picks;
 #   2. the warp backend's tests (the parity tests run on Warp's CPU device and on CUDA where Warp sees it):
 #      gear-ratio and model-law designs per world against C MuJoCo, the contact pool's overflow as an error

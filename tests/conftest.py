@@ -2,6 +2,13 @@
 
 from __future__ import annotations
 
+import os
+
+# Every Ray process a test starts (a local instance, a cluster's nodes, a driver run as a subprocess) binds
+# to 127.0.0.1, not this machine's network address: read when Ray is imported, and inherited by its
+# processes. Without it, Ray on Linux listens on every interface.
+os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
+
 import numpy as np
 import pytest
 

@@ -9,12 +9,16 @@ The Python API, the same functions the `eacorl` command calls (each imported whe
     plan_runs(...) -> [RunSpec]; run_compare(specs, out, ...)      # eacorl compare
     write_report(path) -> report.md                                # eacorl report
     verify(run, designs, iterations, seeds) -> VerifyResult        # eacorl verify
+
+`__version__` is the package's version, written here only (pyproject.toml reads it); `API_VERSION` the
+version of the extension protocols a package of tasks, methods or laws is written to
+(eacorl.utils.protocols, docs/reference/extension-points.md). CHANGELOG.md says what each release changed.
 """
 
 from importlib import import_module
 from typing import Any
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 _API = {
     "load_config": "eacorl.config",
@@ -27,6 +31,7 @@ _API = {
     "run_compare": "eacorl.compare.pipeline",
     "write_report": "eacorl.report.write",
     "verify": "eacorl.specialists",
+    "API_VERSION": "eacorl.utils.protocols",
 }
 
 __all__ = [*_API, "__version__"]

@@ -72,7 +72,7 @@ def test_suite_runs_resumes_and_reports(tmp_path: Path, capsys: pytest.CaptureFi
     medians = {m: np.median([r.best_fitness for r in runs if r.method == m]) for m in ("ea-corl", "fixed")}
     lowest = min(medians, key=medians.get)
     label = {"ea-corl": "EA-CoRL", "fixed": "fixed (original design)"}[lowest]
-    assert f"gearlift: {label} ({medians[lowest]:.3f})" in summary
+    assert f"gearlift: {label}, median {medians[lowest]:.3f}" in summary
 
 
 def test_a_verifying_suite_trains_each_best_designs_specialists(tmp_path: Path) -> None:
@@ -94,9 +94,14 @@ def test_a_verifying_suite_trains_each_best_designs_specialists(tmp_path: Path) 
         assert RunStore(folder).completed_generations() == 1
         verified[folder] = RunStore(folder).best_path.stat().st_mtime_ns
     summary = result.summary.read_text()
-    assert "specialist's J median [Q1, Q3]" in summary
-    assert "Every pair of methods, the specialist's J (lower is better)" in summary
-    assert "| EA-CoRL vs fixed (original design) | 3, 3 |" in summary
+    assert "specialists' J median [Q1, Q3]" in summary
+    assert (
+        "Every pair of methods, the specialists' J, one value per verified design (lower is better)"
+        in summary
+    )
+    # fixed's three seeds verify the original design, once: one design of one specialist.
+    assert "| EA-CoRL vs fixed (original design) | 3, 1 |" in summary
+    assert "| fixed (original design) | left=1,right=1 | 0, 1, 2 | 0/1 [0.00, 0.79] |" in summary
 
     lost, *kept = verified
     shutil.rmtree(lost)
@@ -110,8 +115,9 @@ def test_a_verifying_suite_trains_each_best_designs_specialists(tmp_path: Path) 
 def test_an_export_keeps_the_finished_results_and_a_copy_of_it_continues_the_suite(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """What a session leaves in git: finished runs and specialists without logs or checkpoints (but each
-    method's best run's newest); the suite continued from a copy makes only what the export left out."""
+    """What a session leaves in git: finished runs and specialists without logs, checkpoints or ONNX files
+    (but each method's best run's best policy); the suite continued from a copy makes only what the export
+    left out."""
     suite = _suite_file(tmp_path, {**TINY_SUITE, "verify": {"iterations": 2, "seeds": 1}})
     tasks = load_suite(suite).tasks
     out, dest = tmp_path / "bench", tmp_path / "kept"
@@ -137,10 +143,11 @@ def test_an_export_keeps_the_finished_results_and_a_copy_of_it_continues_the_sui
     # Nor the table of that run's specialists, which names the one left out.
     verified_copy = kept / verified.folder.relative_to(out / "gearlift")
     assert (verified.folder / "verify" / "verify.csv").exists()
-    assert (verified_copy / "verify").is_dir() and not (verified_copy / "verify" / "verify.csv").exists()
+    assert not (verified_copy / "verify" / "verify.csv").exists()
     assert not [*kept.rglob("tensorboard"), *kept.rglob(".lock")]
     best = {m: kept / f.relative_to(out / "gearlift") for m, f in best_runs([verified, *finished]).items()}
-    assert sorted(p.parent.parent for p in kept.rglob("checkpoints/gen_*")) == sorted(best.values())
+    assert not [*kept.rglob("checkpoints"), *kept.rglob("*.onnx"), *kept.rglob("*.pkl")]
+    assert sorted(p.parent.parent for p in kept.rglob("best_policy/best.pt")) == sorted(best.values())
     assert not (dest / "summary.md").exists()  # no task is complete
     pruned = next(
         kept / s.folder.relative_to(out / "gearlift")
@@ -355,7 +362,7 @@ def test_only_names_a_task_of_the_suite(tmp_path: Path, capsys: pytest.CaptureFi
 
 
 def test_shipped_suites_plan_one_thread_runs(tmp_path: Path) -> None:
-    assert shipped_suites() == ["cpu", "small"]
+    assert shipped_suites() == ["cpu", "oracle", "small"]
     cpu = {t.name: t for t in load_suite("cpu").tasks}
     assert sorted(cpu) == ["cheetah", "chinup", "gearlift", "gearlift-heavy", "reach", "strider"]
     assert all(set(t.methods) == {"ea-corl", "pt-ft", "fixed", "random-search"} for t in cpu.values())

@@ -110,7 +110,9 @@ def test_resources_declared_to_ray() -> None:
 
 def test_compare_on_a_local_ray(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     ray = pytest.importorskip("ray")
-    ray.init(num_cpus=2, include_dashboard=False)
+    # A new instance here ('local'), never one that runs already (a cluster of tests/cluster): on 127.0.0.1
+    # only, as tests/conftest.py makes every Ray process of the tests.
+    ray.init(address="local", num_cpus=2, include_dashboard=False)
     try:
         out = tmp_path / "cmp"
         specs = _plan(out, ["ea-corl"], 1)

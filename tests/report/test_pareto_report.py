@@ -40,10 +40,13 @@ def test_the_report_draws_and_lists_a_multi_objective_runs_front(tmp_path):
         front = list(csv.DictReader(f))
     rows = [line for line in section.splitlines() if re.match(r"\| \d+ \|", line)]
     assert len(rows) == len(front) >= 1
+    # The chin-up's fitness has tiers (success-then-return): the table reads it by return and success.
+    assert "| # | generation | return | success | parts-changed |" in section
     for row, expected in zip(rows, front, strict=True):
         cells = row.strip("| ").split(" | ")
-        assert float(cells[2]) == round(float(expected["fitness"]), 3)
-        assert float(cells[5]) == float(expected["cost_parts-changed"])
-        assert "Harmonic Drive CSF" in cells[9] and "ball screw" in cells[6]
+        assert float(cells[2]) == round(float(expected["return"]), 1)
+        assert cells[3] == f"{float(expected['success']):.0%}"
+        assert float(cells[4]) == float(expected["cost_parts-changed"])
+        assert "Harmonic Drive CSF" in cells[8] and "ball screw" in cells[5]
     original = next(line for line in section.splitlines() if line.startswith("| original |"))
     assert "| 0 | 5 mm (ball screw) | 10 mm (ball screw) |" in original

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ from scipy import stats
 from eacorl.design.design_space import DesignGroup, DesignSpace
 from eacorl.report.stats import (
     POWER_SEEDS,
+    DesignSpecialists,
     KnownOptimum,
     MethodSummary,
     distances_to_optimum,
@@ -23,6 +25,7 @@ from eacorl.report.stats import (
     vargha_delaney_interval,
     verified_specialist_fitness,
 )
+from eacorl.report.success import wilson_interval
 
 SPACE = DesignSpace([DesignGroup("a", ("a",), 0.5, 4.0), DesignGroup("b", ("b",), 1.0, 3.0)])
 
@@ -37,8 +40,11 @@ def _summary(method: str, fitness: list[float], designs: list[list[float]] | Non
         nan,
         nan,
         None if designs is None else np.array(designs),
-        nan,
     )
+
+
+def _specialists(design: str, seeds: tuple[int, ...], fitness: list[float], success: list[float]):
+    return DesignSpecialists(design, seeds, np.array(fitness), -np.array(fitness), np.array(success))
 
 
 def test_holm_on_a_known_p_vector() -> None:
@@ -131,45 +137,103 @@ def test_the_section_on_hand_made_methods() -> None:
     assert "distance to optimum" not in without_oracle and "Distance to the optimum" not in without_oracle
 
 
-def test_the_specialists_pairs_use_the_verified_seeds_alone_in_their_own_holm_family() -> None:
-    """A seed without specialists (NaN) is left out of the specialist's test, not counted as a value; the
-    two families are corrected apart."""
+def test_the_specialists_pairs_take_each_verified_design_once_in_their_own_holm_family() -> None:
+    """Each verified design is one value of the specialists' test, its specialists' median J; a seed without
+    specialists adds none; the two families are corrected apart."""
     a = dataclasses.replace(
-        _summary("ea-corl", [1.0, 2.0, 3.0, 4.0]), specialist_fitness=np.array([0.1, 0.2, np.nan, 0.3])
+        _summary("ea-corl", [1.0, 2.0, 3.0, 4.0]),
+        specialists=[
+            _specialists(f"d{k}", (k,), [v, v + 0.5], [0.0, 0.0]) for k, v in enumerate((0.1, 0.2, 0.3))
+        ],
     )
     b = dataclasses.replace(
-        _summary("pt-ft", [1.5, 2.5, 3.5, 4.5]), specialist_fitness=np.array([0.6, 0.7, 0.8, 0.9])
+        _summary("pt-ft", [1.5, 2.5, 3.5, 4.5]),
+        specialists=[_specialists(f"e{k}", (k,), [v], [0.0]) for k, v in enumerate((0.6, 0.7, 0.8, 0.9))],
     )
     (test,) = pair_tests([a, b], verified_specialist_fitness)
-    expected = stats.mannwhitneyu([0.1, 0.2, 0.3], [0.6, 0.7, 0.8, 0.9], alternative="two-sided")
+    expected = stats.mannwhitneyu([0.35, 0.45, 0.55], [0.6, 0.7, 0.8, 0.9], alternative="two-sided")
     assert test.n == (3, 4) and test.u == expected.statistic == 0.0
     assert test.p == pytest.approx(expected.pvalue) and test.p_holm == test.p  # one pair: its own family
     text = "\n".join(statistics_section([a, b], SPACE, None))
-    assert "Every pair of methods, the specialist's J (lower is better)" in text
-    assert "| EA-CoRL vs PT-FT | 3, 4 | 0.0 |" in text
+    assert (
+        "Every pair of methods, the specialists' J, one value per verified design (lower is better)" in text
+    )
+    assert "| pair | designs | U |" in text and "| EA-CoRL vs PT-FT | 3, 4 | 0.0 |" in text
     # J* is tested on all four seeds each.
     assert "| EA-CoRL vs PT-FT | 4, 4 |" in text
 
 
-def test_a_method_whose_seeds_share_one_design_is_flagged_in_the_specialists_tests() -> None:
-    """The original design's seeds all verify the same design with the same specialist seeds: the statistics
-    say that its specialist's J is one value counted once a seed; a method with designs of its own is not
-    flagged."""
-    fixed = dataclasses.replace(
-        _summary("fixed", [2.0, 2.1, 2.2], [[1.0, 1.0]] * 3), specialist_fitness=np.array([1.5, 1.5, 1.5])
-    )
+def test_a_design_many_seeds_found_counts_once() -> None:
+    """The original design of all of fixed's seeds is one design: one value of the specialists' J, its
+    specialists counted once in their success, so fixed is not tested on the specialists' J at all."""
+    original = _specialists("a=1,b=1", (0,), [1.5, 1.4, 1.6, 1.5, 1.5], [1.0] * 5)
+    fixed = dataclasses.replace(_summary("fixed", [2.0, 2.1, 2.2], [[1.0, 1.0]] * 3), specialists=[original])
+    assert fixed.specialist_success() == (5, 5)
     found = dataclasses.replace(
         _summary("ea-corl", [1.0, 1.1, 1.2], [[2.0, 1.5], [2.1, 1.4], [2.0, 1.5]]),
-        specialist_fitness=np.array([0.9, 1.0, 1.1]),
+        specialists=[
+            _specialists("a=2,b=1.5", (0, 2), [0.9] * 5, [0.0] * 5),
+            _specialists("a=2.1,b=1.4", (1,), [1.0] * 5, [0.0, 0.0, 0.0, 1.0, 0.0]),
+        ],
     )
+    assert found.specialist_success() == (1, 10)
+    (test,) = pair_tests([found, fixed], verified_specialist_fitness)
+    assert test.n == (2, 1) and not test.tested
     text = "\n".join(statistics_section([found, fixed], SPACE, None))
     assert (
-        "fixed (original design): its 3 verified seeds share one best design, so their specialists are the "
-        "same runs and its specialist's J is one value repeated" in text
+        "| EA-CoRL vs fixed (original design) | 2, 1 |" in text
+        and "not tested: EA-CoRL has 2 designs (a test needs 3)" in text
     )
-    assert "EA-CoRL: its" not in text
-    # Without specialists there is no specialists' test, and nothing to flag.
+    # The success of the specialists: per design with its Wilson interval, and Fisher's test on 1/10 vs 5/5.
+    low, high = stats.binomtest(1, 10).proportion_ci(0.95, method="wilson")
+    assert (
+        f"| EA-CoRL | 3 | 1.100 [1.050, 1.150] | 2 | 0.950 [0.925, 0.975] | 1/10 [{low:.2f}, {high:.2f}] |"
+        in text
+    )
+    assert "| fixed (original design) | a=1,b=1 | 0 | 5/5 [0.57, 1.00] | 1.500 |" in text
+    assert "| EA-CoRL | a=2,b=1.5 | 0, 2 | 0/5 [0.00, 0.43] | 0.900 |" in text
+    p = stats.fisher_exact([[1, 9], [5, 0]]).pvalue
+    assert (
+        f"| EA-CoRL vs fixed (original design) | 1/10 vs 5/5 | {p:.3g} | {p:.3g} | fixed (original design)'s"
+        in text
+    )
+    assert "With 5, all of them succeeding reads [0.57, 1.00] and none [0.00, 0.43]" in text
+    # Without specialists there are no specialists' tests.
     bare = "\n".join(
         statistics_section([_summary("ea-corl", [1.0, 1.1, 1.2]), _summary("fixed", [2.0] * 3)], SPACE, None)
     )
-    assert "share one best design" not in bare
+    assert "specialist" not in bare
+
+
+def test_the_wilson_interval_of_a_few_specialists() -> None:
+    assert wilson_interval(5, 5) == pytest.approx((0.5655, 1.0), abs=1e-4)
+    assert wilson_interval(0, 2) == pytest.approx((0.0, 0.6576), abs=1e-4)
+    low, high = wilson_interval(3, 5)
+    assert 0.0 < low < 0.6 < high < 1.0
+
+
+def test_a_fitness_of_tiers_is_read_by_success_and_return_not_by_its_offset() -> None:
+    """success-then-return's J of seeds in both tiers (about -10^6 and -150): the table gives each seed's
+    best design's success and return, and the pairs are still tested on J."""
+    fitness = np.array([-1_000_233.0, -1_000_220.0, -150.0, -1_000_210.0])
+    tiered = dataclasses.replace(
+        _summary("ea-corl", list(fitness)),
+        best_return=np.array([233.0, 220.0, 150.0, 210.0]),
+        best_success=np.array([1.0, 1.0, 0.0, 0.75]),
+        readable=("success", "return"),
+    )
+    plain = dataclasses.replace(
+        _summary("pt-ft", [-180.0, -190.0, -170.0, -160.0]),
+        best_return=np.array([180.0, 190.0, 170.0, 160.0]),
+        best_success=np.array([0.0, 0.25, 0.0, 0.0]),
+        readable=("success", "return"),
+    )
+    text = "\n".join(statistics_section([tiered, plain], SPACE, None))
+    assert (
+        "| method | seeds | success of best design median [Q1, Q3] | return of best design median [Q1, Q3] |"
+        in text
+    )
+    assert "| EA-CoRL | 4 | 0.88 [0.56, 1.00] | 215.000 [195.000, 223.250] |" in text
+    assert not re.search(r"\d{6}", text) and "J* median" not in text  # no offset of 10^6 anywhere
+    assert "| EA-CoRL vs PT-FT | 4, 4 |" in text  # tested on J
+    assert "its J adds an offset between the tiers that no one reads" in text

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy import stats
 from tiny_runs import TINY_OVERRIDES
 
 from eacorl.compare.pipeline import run_compare
@@ -95,6 +96,14 @@ def test_a_verified_run_adds_the_specialists_fitness(comparison: Path, tmp_path:
         writer.writeheader()
         writer.writerows(rows)
     text = _section(write_report(copy).read_text())
-    assert "specialist's J median [Q1, Q3]" in text
-    assert "| EA-CoRL | 3 | " in text and " | 1.600 | " in text  # one verified seed: its median alone
-    assert "A seed's specialist's J is the median over specialist seeds" in text
+    assert (
+        "| designs verified | specialists' J median [Q1, Q3] | specialists succeeding [Wilson 95 % CI] |"
+        in text
+    )
+    # One verified design: its specialists' median alone, none of its 3 succeeding, and Wilson's 0/3.
+    low, high = stats.binomtest(0, 3).proportion_ci(0.95, method="wilson")
+    assert f" | 1 | 1.600 | 0/3 [{low:.2f}, {high:.2f}] |" in text and "| random search | 3 | " in text
+    assert "Each distinct design counts once, however many of a method's seeds found it" in text
+    assert "| EA-CoRL | best | 0 | 0/3 [0.00, 0.56] | 1.600 |" in text  # the design, the seed that found it
+    # One design cannot be tested against the other method's none.
+    assert "Every pair of methods, the specialists' success" not in text

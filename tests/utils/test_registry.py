@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import textwrap
+from importlib.metadata import distribution
 
 import pytest
 
@@ -95,9 +96,19 @@ def test_another_packages_entry_point_is_found_without_importing_it(tmp_path, mo
 
 
 def test_eacorls_own_extension_points_are_entry_points_known_without_imports() -> None:
-    own_tasks = {"chinup", "gearlift", "gearlift-heavy", "cheetah"}
+    own_tasks = {ep.name for ep in distribution("eacorl").entry_points if ep.group == "eacorl.tasks"}
+    assert {
+        "chinup",
+        "chinup-weak",
+        "gearlift",
+        "gearlift-heavy",
+        "cheetah",
+        "swingup",
+        "circle",
+    } <= own_tasks
     assert set(registered_names("eacorl.tasks")[: len(own_tasks)]) == own_tasks  # before other packages'
     assert TASKS.names()[:4] == ["chinup", "gearlift", "gearlift-heavy", "cheetah"]  # the registry's order
+    assert set(TASKS.names()[: len(own_tasks)]) == own_tasks
     assert {"ea-corl", "pt-ft", "fixed"} <= set(registered_names("eacorl.methods"))
     assert {"cmaes", "optuna-tpe"} <= set(registered_names("eacorl.optimizers"))
     assert {"gear_ratio", "link_length", "mass", "stiffness"} <= set(registered_names("eacorl.design_laws"))

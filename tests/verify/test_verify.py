@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
+from scipy import stats
 
 import eacorl
 from eacorl.cli.main import main
@@ -19,9 +21,11 @@ from eacorl.config.schema import ConfigError
 from eacorl.design import design_map_of
 from eacorl.design.design_space import DesignError
 from eacorl.report.runs import find_runs, read_table
-from eacorl.report.verify import summary_path
+from eacorl.report.stats import median_quartiles, statistics_section, summarise
+from eacorl.report.verify import summary_path, summary_table
 from eacorl.report.write import write_report
 from eacorl.specialists import VerifyResult
+from eacorl.specialists.api import best_design_specialists, verify_best_here
 
 # Gear-lift's default preset, whose 1.5 s episodes let the swing finish (the fitness ranks designs by
 # it), with a small population and few iterations: the zero action is already the oracle's push, so a
@@ -117,7 +121,9 @@ def test_verify_on_a_local_ray(verified, tmp_path: Path) -> None:
     ray = pytest.importorskip("ray")
     run = tmp_path / "run"
     shutil.copytree(verified.run.folder, run)
-    ray.init(num_cpus=2, include_dashboard=False)
+    # A new instance here ('local'), never one that runs already (a cluster of tests/cluster): on 127.0.0.1
+    # only, as tests/conftest.py makes every Ray process of the tests.
+    ray.init(address="local", num_cpus=2, include_dashboard=False)
     try:
         designs = ["left=2,right=3", "left=3,right=2"]
         result = eacorl.verify(run, designs, iterations=ITERATIONS, seeds=1, ray_address="local")
@@ -183,3 +189,46 @@ def test_the_fixed_design_is_checked() -> None:
     bad = load_config("gearlift", overrides=["codesign.fixed_design={left: 2, wrist: 1.5}"])
     with pytest.raises(DesignError, match="unknown design group 'wrist'"):
         method_named("fixed").prepare(bad, design_map_of(bad).space, None, None, {})
+
+
+def test_the_statistics_count_a_design_that_seeds_share_once(verified, tmp_path: Path) -> None:
+    """Two seeds of one method with the same best design (copies of one verified run): one design, its 2
+    specialists counted once, with their Wilson interval; each verify table gives every design's."""
+    study = tmp_path / "study"
+    for seed in (0, 1):
+        copy = study / "ea-corl" / f"seed_{seed}"
+        shutil.copytree(verified.run.folder, copy)
+        config = yaml.safe_load((copy / "config.yaml").read_text())
+        (copy / "config.yaml").write_text(yaml.safe_dump({**config, "seed": seed}, sort_keys=False))
+    runs = find_runs(study)
+    assert [r.seed for r in runs] == [0, 1] and {r.method for r in runs} == {"ea-corl"}
+    summary = summarise("ea-corl", runs)
+    (design,) = summary.specialists
+    table = verified.table
+    best = np.array(["best" in role for role in table["role"]])
+    succeeding = int(np.sum(table["success"][best] >= 0.5))
+    assert design.seeds == (0, 1) and design.specialists == 2 and design.design == table["design"][best][0]
+    assert summary.specialist_success() == (succeeding, 2)
+    low, high = stats.binomtest(succeeding, 2).proportion_ci(0.95, method="wilson")
+    text = "\n".join(statistics_section([summary], runs[0].space, None))
+    assert f"| EA-CoRL | 2 | {median_quartiles(summary.best_fitness)} | 1 | " in text
+    assert f"| EA-CoRL | {design.design} | 0, 1 | {succeeding}/2 [{low:.2f}, {high:.2f}] |" in text
+    assert "With 2, all of them succeeding reads [0.34, 1.00] and none [0.00, 0.66]" in text
+    assert "so one design against another never decides" in text  # Fisher's p of 2/2 vs 0/2 is 1/3
+    # The run's own verify table: every design's specialists succeeding, with their interval.
+    lines = summary_table(table, verified.run)
+    assert lines[0].endswith("| specialist median | specialists succeeding [Wilson 95 % CI] |")
+    far = next(line for line in lines if line.startswith(f"| {_label(FAR)} |"))
+    far_succeeding = int(np.sum(table["success"][table["design"] == _label(FAR)] >= 0.5))
+    low, high = stats.binomtest(far_succeeding, 2).proportion_ci(0.95, method="wilson")
+    assert far.endswith(f"| {far_succeeding}/2 [{low:.2f}, {high:.2f}] |")
+
+
+def test_no_specialist_is_refused_before_anything_is_planned(verified) -> None:
+    for call in (
+        lambda: eacorl.verify(verified.run.folder, iterations=ITERATIONS, seeds=0),
+        lambda: best_design_specialists(verified.run.folder, ITERATIONS, 0),
+        lambda: verify_best_here(verified.run.folder, ITERATIONS, -1),
+    ):
+        with pytest.raises(ConfigError, match=r"verify --seeds: need at least 1 seed \(one specialist"):
+            call()

@@ -87,7 +87,10 @@ def load_suite(name_or_path: str) -> Suite:
         path = Path(name_or_path)
         if not path.is_file():
             raise ConfigError(f"suite file '{path}' does not exist")
-        text = path.read_text()
+        try:
+            text = path.read_text()
+        except (OSError, UnicodeDecodeError) as err:
+            raise ConfigError(f"suite file '{path}' cannot be read: {err}") from None
     elif name_or_path in shipped_suites():
         text = (SUITES / f"{name_or_path}.yaml").read_text()
     else:
@@ -174,7 +177,7 @@ def _is_int(value: Any) -> bool:
 def _mapping(raw: Any, where: str, keys: set[str]) -> dict[str, Any]:
     if not isinstance(raw, dict):
         raise ConfigError(f"{where}: expected a mapping of {', '.join(sorted(keys))}, got {raw!r}")
-    extra = sorted(set(raw) - keys)
+    extra = sorted(set(raw) - keys, key=str)
     if extra:
         raise ConfigError(f"{where}: unknown key(s) {extra}; allowed: {', '.join(sorted(keys))}")
     return raw

@@ -41,9 +41,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--export",
         default=None,
         metavar="DEST",
-        help="run nothing: copy the finished results in DIR to DEST, each task's folder replaced whole, "
-        "without TensorBoard logs, unfinished runs and checkpoints (but each method's best run's newest), "
-        "small enough to keep in git; `eacorl benchmark SUITE --out` a copy of DEST continues the suite",
+        help="run nothing: export the finished runs and specialists in DIR (eacorl.benchmark.export). "
+        "DEST a folder: the results to keep in git, each task's folder replaced whole, without checkpoints, "
+        "ONNX files and TensorBoard logs but each method's best policy (RUN/best_policy/best.pt). "
+        "DEST a FILE.tar.gz (or .tgz): an archive to continue the suite from elsewhere (--import), with "
+        "each run's newest checkpoint; `eacorl benchmark SUITE --out` a copy of either continues the suite",
+    )
+    p.add_argument(
+        "--import",
+        dest="archive",
+        default=None,
+        metavar="FILE.tar.gz",
+        help="first unpack an archive of --export into DIR (each of its tasks' folders, which DIR must not "
+        "hold yet), then continue the suite there",
     )
     add_report_arguments(p)
     p.set_defaults(func=benchmark)
@@ -52,6 +62,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def benchmark(args: argparse.Namespace) -> int:
     from eacorl.benchmark.runner import run_benchmark
     from eacorl.benchmark.suite import load_suite
+    from eacorl.utils.checkpoint import space_for
 
     if args.cores is not None and args.cores < 1:
         raise ConfigError(f"--cores: the runs need at least 1 core, got {args.cores}")
@@ -61,19 +72,26 @@ def benchmark(args: argparse.Namespace) -> int:
     only = [name.strip() for name in args.only.split(",") if name.strip()] if args.only else None
     # Absolute, because Ray workers do not run in this directory.
     out = Path(args.out).resolve()
+    if args.archive is not None:
+        from eacorl.benchmark.export import import_archive
+
+        held = import_archive(Path(args.archive), out, suite.tasks)
+        print(f"import: {', '.join(held)} from {args.archive} into {out}", flush=True)
     if args.export is not None:
         from eacorl.benchmark.export import export_benchmark
 
         for export in export_benchmark(suite.select(only), out, Path(args.export)):
             print(export.line(), flush=True)
         return 0
-    run_benchmark(
-        suite.select(only),
-        out,
-        args.ray,
-        args.sweep_resolution,
-        filmstrips=not args.no_filmstrip,
-        cores=args.cores,
-        summary_tasks=[entry.name for entry in suite.tasks],
-    )
+    then = "every committed generation is kept; free some space, then run the same command again"
+    with space_for(out, then):
+        run_benchmark(
+            suite.select(only),
+            out,
+            args.ray,
+            args.sweep_resolution,
+            filmstrips=not args.no_filmstrip,
+            cores=args.cores,
+            summary_tasks=[entry.name for entry in suite.tasks],
+        )
     return 0

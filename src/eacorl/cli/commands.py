@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import re
+import textwrap
 
 import numpy as np
 
@@ -35,7 +37,11 @@ def resolve_config(args: argparse.Namespace) -> RunCfg:
 
 
 def print_config(args: argparse.Namespace) -> int:
-    print(config_to_yaml(resolve_config(args)), end="")
+    cfg = resolve_config(args)
+    note = resolve_task(cfg.task).note
+    if note:  # as YAML comments: the printout stays a config file
+        print("\n".join(f"# {line}" for line in textwrap.wrap(note, 100)))
+    print(config_to_yaml(cfg), end="")
     return 0
 
 
@@ -96,6 +102,10 @@ def _oracle(args: argparse.Namespace, run: str | None, overrides: list[str]) -> 
 
     preset = args.preset or resolve_task(args.task).default_preset
     result = oracle(load_config(args.task, preset, args.config_file, overrides), args.resolution)
+    # An oracle may also give its fitness surface as text (the swing-up's: each design's time, or IPOPT's
+    # status where it was not solved); the optimum stays the last line.
+    for line in getattr(result, "surface_lines", list)():
+        print(line)
     print("optimum: " + ",".join(f"{k}={v:.3f}" for k, v in result.design.items()))
     return 0
 
@@ -108,7 +118,7 @@ def gears(args: argparse.Namespace) -> int:
     design_map = load_design_map(args.robot)
     space = design_map.space
     design = space.parse(args.design)
-    robot = Robot(design_map)
+    robot = Robot(dataclasses.replace(design_map, torque_limit_scale=args.torque_limit_scale))
     scaled = space.scaled_limits(design[None], robot.torque, robot.velocity, np.zeros(len(space.joints)))
     index = {joint: j for j, joint in enumerate(space.joints)}
     print("design: " + ", ".join(f"{k}={v:g}" for k, v in space.as_dict(design).items()))

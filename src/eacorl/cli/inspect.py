@@ -11,6 +11,7 @@ compile) is a DesignError, which `eacorl` reports in one line with exit code 2.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from collections import Counter
 
 import mujoco
@@ -52,11 +53,20 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         choices=list(ACTUATOR_MODELS),
         help="how the limits act, as design.actuator_model (default: %(default)s)",
     )
+    p.add_argument(
+        "--torque-limit-scale",
+        type=float,
+        default=1.0,
+        help="every default torque limit times this, as design.torque_limit_scale (chinup-weak: 0.7)",
+    )
     p.set_defaults(func=inspect)
 
 
 def inspect(args: argparse.Namespace) -> int:
-    design_map = load_design_map(args.design_map, model=args.model, actuator_model=args.actuator_model)
+    design_map = dataclasses.replace(
+        load_design_map(args.design_map, model=args.model, actuator_model=args.actuator_model),
+        torque_limit_scale=args.torque_limit_scale,
+    )
     robot = Robot(design_map)
     space = design_map.space
     design = space.parse(args.design) if args.design else space.original()

@@ -12,6 +12,7 @@ from eacorl.play.headless import default_gl_backend
 # to offscreen software rendering, so that `eacorl play` and `eacorl compare` render on a headless machine.
 default_gl_backend()
 
+from eacorl import __version__  # noqa: E402
 from eacorl.cli import (  # noqa: E402
     benchmark_cmd,
     commands,
@@ -23,11 +24,12 @@ from eacorl.cli import (  # noqa: E402
 )
 from eacorl.config.schema import ConfigError  # noqa: E402
 from eacorl.design.design_space import DesignError  # noqa: E402
+from eacorl.utils.protocols import API_VERSION  # noqa: E402
 
 TASK_HELP = (
     "task to co-design for: a registered name (chinup, gearlift, or one an installed package adds to the "
     "entry point group eacorl.tasks) or an import path module:attribute of a TaskDef "
-    "(docs/writing_a_task.md)"
+    "(docs/howto/your-own-task.md)"
 )
 
 
@@ -57,6 +59,12 @@ def add_run_arguments(parser: argparse.ArgumentParser, default_preset: str | Non
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="eacorl", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument(
+        "--version",
+        action="version",
+        version=f"eacorl {__version__} (extension API {API_VERSION})",
+        help="print eacorl's version and the version of its extension protocols, and exit",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -133,6 +141,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="factors, one per group in order (e.g. 2,1,1.5,3) or by name (leg=2,shoulder=1,...)",
     )
     p.add_argument("--robot", default="rh5", help="shipped robot name or design map path (default: rh5)")
+    p.add_argument(
+        "--torque-limit-scale",
+        type=float,
+        default=1.0,
+        help="every default torque limit times this, as design.torque_limit_scale (chinup-weak: 0.7)",
+    )
     p.set_defaults(func=commands.gears)
 
     inspect.add_parser(sub)

@@ -22,7 +22,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def report(args: argparse.Namespace) -> int:
     from eacorl.report.write import write_report
+    from eacorl.utils.checkpoint import space_for
 
-    path = write_report(Path(args.dir))
+    with space_for(args.dir, "the run folders are as they were; free some space, then report again"):
+        path = write_report(Path(args.dir))
     print(f"wrote {path} (figures in {path.parent / 'figures'})")
     return 0

@@ -55,6 +55,6 @@ def verify(args: argparse.Namespace) -> int:
 
     designs = [d.strip() for text in args.design for d in text.split(";") if d.strip()]
     result = verify(args.run, designs, args.iterations, args.seeds, args.ray)
-    print("\n".join(summary_table(result.table, result.run.cfg)))
+    print("\n".join(summary_table(result.table, result.run)))
     print(f"wrote {result.summary}")
     return 0

@@ -64,10 +64,10 @@ class Progress:
     generation: int  # completed generations
     generations: int
     best_fitness: float
-    generation_best: float
-    generation_best_success: float  # the task's success measure of the generation's best design
-    generation_best_return: float  # the mean return of the generation's best design
+    best_row: dict[str, Any]  # generations.csv's row of J*'s design
+    generation_best_row: dict[str, Any]  # the row of this generation's best design
     fitness: str  # the label of the fitness that ranked the designs (Fitness.label)
+    readable: tuple[str, ...]  # the columns of a row that a reader reads in place of J (Fitness.readable)
     elapsed_s: float
     remaining_s: float
     env_steps: int
@@ -179,15 +179,16 @@ def _run_codesign(
             elapsed = time.monotonic() - started
             done = len(state.curve)
             per_iteration = elapsed / max(1, done - iterations_at_start)
+            rows = state.records[-len(designs) :]  # this generation's
             on_progress(
                 Progress(
                     i,
                     generations,
                     state.best_fitness,
-                    float(fitness[generation_best]),
-                    float(evaluation.success[generation_best]),
-                    float(evaluation.reward[generation_best]),
+                    min(state.records, key=lambda row: row["fitness"]),  # the first of J*, as best.json's
+                    rows[generation_best],
                     fitness_of.label or fitness_of.name,
+                    fitness_of.readable,
                     elapsed,
                     per_iteration * max(0, planned_iterations(cfg) - done),
                     state.env_steps,

@@ -54,7 +54,11 @@ class RunStore:
         self.curve_path = self.root / "learning_curve.csv"
         self.best_path = self.root / "best.json"
         self.onnx_path = self.root / "policy.onnx"
+        # A results folder's copy of the best policy, its checkpoints left out (eacorl.benchmark.export).
+        self.kept_policy = self.root / "best_policy"
         self.tensorboard = self.root / "tensorboard"
+        # Where each Ray job that worked on the run ran, one row per job (eacorl.compare.jobs).
+        self.nodes_path = self.root / "nodes.csv"
         self._lock = FolderLock(self.root)
 
     @contextlib.contextmanager
@@ -80,16 +84,19 @@ class RunStore:
         return done[-1] if done else None
 
     def best_policy_checkpoint(self, command: str) -> Path:
-        """The newest checkpoint with the best policy (best.pt) beside best.json, or a ConfigError for
-        `command` that tells a run that has none yet from one whose checkpoints were left out (an export)."""
+        """The folder of the best policy (best.pt) beside best.json: the newest checkpoint, or in a results
+        folder without checkpoints the copy kept of a method's best run (best_policy/); else a ConfigError
+        for `command` that tells a run that has none yet from one whose policy was left out (an export)."""
         checkpoint = self.latest_checkpoint()
         if checkpoint is not None and (checkpoint / "best.pt").exists() and self.best_path.exists():
             return checkpoint
+        if checkpoint is None and (self.kept_policy / "best.pt").exists() and self.best_path.exists():
+            return self.kept_policy
         if checkpoint is None and self.best_path.exists():
             raise ConfigError(
                 f"{command}: run '{self.root}' has its results (best.json) but no checkpoints, so no policy "
-                f"to run: an export keeps them for each method's best run only; {self.onnx_path.name} holds "
-                "the best policy for deployment"
+                "to run: a results folder keeps the policy of each method's best run only (best_policy/); "
+                "use that run, or this one from the study's archive (eacorl benchmark --export FILE.tar.gz)"
             )
         raise ConfigError(f"{command}: run '{self.root}' has no completed generation with a best policy yet")
 

@@ -2,17 +2,25 @@
 
 A job is a top-level function and its arguments, so Ray can ship it to a worker as it is. Every job works
 through a run folder, so on a cluster the comparison folder must be on a file system every node shares,
-and eacorl must be installed on every node (the `ray` extra).
+and eacorl must be installed on every node (the `ray` extra). Before anything is submitted, the cluster is
+checked for what the jobs need: an address that answers, a node with the CPUs and GPUs of each job, and a
+study folder that every node with CPUs writes and this machine sees (docs/howto/ray.md). A Ray job adds a
+row to its run folder's nodes.csv (RunStore.nodes_path) where it starts: the node that ran it, and the
+generations done before, so a run resumed elsewhere (a node lost, the driver killed) shows both nodes.
 """
 
 from __future__ import annotations
 
+import csv
+import io
 import multiprocessing
 import os
+import socket
 import time
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from itertools import combinations
 from pathlib import Path
 from typing import Any
@@ -24,6 +32,13 @@ from eacorl.config.loader import save_config
 from eacorl.config.schema import ConfigError, RunCfg
 from eacorl.design import design_map_of
 from eacorl.runs import resume, sweep
+from eacorl.utils.atomic import atomic_write_text
+
+# How long an address may take to accept a connection: Ray itself retries one that refuses for many minutes.
+CONNECT_TIMEOUT_S = 5.0
+# How long the nodes may take to answer the check of the study folder (a worker process starts on each).
+FOLDER_CHECK_TIMEOUT_S = 120.0
+NODE_COLUMNS = ("started_utc", "generations_done", "job", "hostname", "node_ip", "ray_node_id")
 
 
 @dataclass(frozen=True)
@@ -33,6 +48,7 @@ class Job:
     args: tuple[Any, ...]
     threads: int  # CPU threads it runs; 0: every core of its machine
     num_gpus: float
+    folder: Path  # the run folder it works on, where a Ray job records its node
 
 
 def resources(cfg: RunCfg, gpus_per_run: float = 1.0) -> tuple[int, float]:
@@ -52,7 +68,7 @@ def ray_num_cpus(threads: int, largest_node_cpus: float) -> float:
 
 def run_job(spec: RunSpec, gpus_per_run: float = 1.0) -> Job:
     threads, gpus = resources(spec.cfg, gpus_per_run)
-    return Job(f"{spec.method} seed {spec.seed}", execute_run, (spec,), threads, gpus)
+    return Job(f"{spec.method} seed {spec.seed}", execute_run, (spec,), threads, gpus, spec.folder)
 
 
 def execute_run(spec: RunSpec) -> Status:
@@ -78,7 +94,7 @@ def missing_sweeps(folder: Path) -> list[tuple[str, str]]:
 
 def sweep_job(folder: Path, pairs: list[tuple[str, str]], resolution: int, gpus_per_run: float = 1.0) -> Job:
     threads, gpus = resources(load_run_config(folder / "config.yaml"), gpus_per_run)
-    return Job(f"sweeps of {folder}", execute_sweep, (folder, pairs, resolution), threads, gpus)
+    return Job(f"sweeps of {folder}", execute_sweep, (folder, pairs, resolution), threads, gpus, folder)
 
 
 def execute_sweep(folder: Path, pairs: list[tuple[str, str]], resolution: int) -> None:
@@ -107,21 +123,24 @@ def run_jobs(
 
 
 def _run_on_ray(jobs: list[Job], address: str, prefix: str, on_done: OnDone | None) -> list[Any]:
+    if not jobs:
+        return []  # nothing to run: no cluster to join
     try:
         import ray
     except ImportError:
         raise ConfigError("--ray needs Ray: pip install 'eacorl[ray]'") from None
     started_here = not ray.is_initialized()
     if started_here:
-        # 'local' starts a Ray instance on this machine, 'auto' joins the one running here, else an address.
-        ray.init(address=address, include_dashboard=False)
+        connect(ray, address)
     try:
-        largest_node_cpus = max(node["Resources"].get("CPU", 0.0) for node in ray.nodes() if node["Alive"])
+        nodes = [node for node in ray.nodes() if node["Alive"]]
+        requests = [ray_request(job, nodes, address) for job in jobs]
+        check_study_folder(ray, study_folder(jobs), nodes)
         refs = {
-            ray.remote(timed)
-            .options(num_cpus=ray_num_cpus(job.threads, largest_node_cpus), num_gpus=job.num_gpus)
-            .remote(job.fn, *job.args): n
-            for n, job in enumerate(jobs)
+            ray.remote(on_node)
+            .options(num_cpus=cpus, num_gpus=gpus)
+            .remote(job.folder, job.label, job.fn, *job.args): n
+            for n, (job, (cpus, gpus)) in enumerate(zip(jobs, requests, strict=True))
         }
         results: list[Any] = [None] * len(jobs)
         failed: list[str] = []
@@ -148,6 +167,154 @@ def _run_on_ray(jobs: list[Job], address: str, prefix: str, on_done: OnDone | No
     finally:
         if started_here:
             ray.shutdown()
+
+
+def connect(ray: Any, address: str) -> None:
+    """ray.init at `address`: 'local' starts a Ray instance on this machine, 'auto' joins the one that
+    RAY_ADDRESS names or that runs here, else the cluster whose head listens there (host:port). An address
+    where nothing answers is a ConfigError at once, not Ray's minutes of retries."""
+    target = os.environ.get("RAY_ADDRESS") if address == "auto" else address
+    if address != "local" and target:
+        check_answers(address, target)
+    try:
+        ray.init(address=address, include_dashboard=False)
+    except ConnectionError as err:
+        raise ConfigError(f"--ray {address}: {err}") from None
+
+
+def check_answers(address: str, target: str) -> None:
+    """A ConfigError unless something accepts a connection at `target` (host:port, or ray://host:port)."""
+    host, _, port = target.removeprefix("ray://").rpartition(":")
+    host = host.strip("[]")  # an IPv6 address: [::1]:6379
+    if not host or not port.isdigit():
+        raise ConfigError(
+            f"--ray {address}: not a Ray address; give the head node's host:port (as `ray start --head` "
+            "prints it, e.g. 10.0.0.1:6379), 'auto' or 'local'"
+        )
+    try:
+        socket.create_connection((host, int(port)), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as err:
+        reason = err.strerror or str(err) or type(err).__name__
+        raise ConfigError(
+            f"--ray {address}: no Ray cluster answers at {host}:{port} ({reason}); start its head "
+            "(`ray start --head`) or give the address it prints"
+        ) from None
+
+
+def ray_request(job: Job, nodes: list[dict[str, Any]], address: str) -> tuple[float, float]:
+    """(num_cpus, num_gpus) a job declares to Ray (ray_num_cpus, over the nodes with its GPUs); a
+    ConfigError naming the job's request and the cluster's nodes where none could run it, which Ray would
+    wait for forever."""
+    fitting = [
+        node
+        for node in nodes
+        if node["Resources"].get("GPU", 0.0) >= job.num_gpus and node["Resources"].get("CPU", 0.0) > 0
+    ]
+    if not fitting:
+        gpus = f" and {job.num_gpus:g} GPU(s)" if job.num_gpus else ""
+        hint = "device=cpu trains on CPUs alone, or add a node with a GPU" if gpus else "add a node with CPUs"
+        raise ConfigError(
+            f"--ray {address}: no node of the cluster has what '{job.label}' asks for, "
+            f"{job.threads or 'every'} CPU thread(s){gpus} on one node; the cluster has {nodes_text(nodes)} "
+            f"({hint})"
+        )
+    largest_node_cpus = max(node["Resources"]["CPU"] for node in fitting)
+    return ray_num_cpus(job.threads, largest_node_cpus), job.num_gpus
+
+
+def nodes_text(nodes: list[dict[str, Any]]) -> str:
+    """The nodes by their CPUs and GPUs: '3 node(s): 1 with 0 CPU(s), 2 with 1 CPU(s), none with a GPU'."""
+    counts: dict[tuple[float, float], int] = {}
+    for node in nodes:
+        key = (node["Resources"].get("CPU", 0.0), node["Resources"].get("GPU", 0.0))
+        counts[key] = counts.get(key, 0) + 1
+    kinds = [
+        f"{count} with {cpus:g} CPU(s)" + (f" and {gpus:g} GPU(s)" if gpus else "")
+        for (cpus, gpus), count in sorted(counts.items())
+    ]
+    gpu_note = "" if any(gpus for _, gpus in counts) else ", none with a GPU"
+    return f"{len(nodes)} node(s): {', '.join(kinds)}{gpu_note}"
+
+
+def study_folder(jobs: list[Job]) -> Path:
+    """The folder every job writes below (or in): a comparison's, RUN/verify, a benchmark's."""
+    return Path(os.path.commonpath([job.folder for job in jobs]))
+
+
+def check_study_folder(ray: Any, folder: Path, nodes: list[dict[str, Any]]) -> None:
+    """Every node that may run a job (one with CPUs) writes a file into `folder`, and this machine reads
+    each back: a ConfigError names the node that cannot write the folder, or whose file this machine does
+    not see (the folder is on that node's own disk, not on a file system they share)."""
+    from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+
+    workers = [node for node in nodes if node["Resources"].get("CPU", 0.0) > 0]
+    probes = [
+        ray.remote(write_node_probe)
+        .options(num_cpus=0, scheduling_strategy=NodeAffinitySchedulingStrategy(node["NodeID"], soft=False))
+        .remote(folder, node["NodeID"])
+        for node in workers
+    ]
+    try:
+        answers = ray.get(probes, timeout=FOLDER_CHECK_TIMEOUT_S)
+    except ray.exceptions.GetTimeoutError:
+        raise ConfigError(
+            f"--ray: the nodes did not answer the check of the study folder '{folder}' within "
+            f"{FOLDER_CHECK_TIMEOUT_S:.0f} s"
+        ) from None
+    try:
+        for node, failure in zip(workers, answers, strict=True):
+            where = f"node {node['NodeManagerAddress']} ({node['NodeID'][:8]})"
+            if failure is not None:
+                raise ConfigError(
+                    f"--ray: {where} cannot write the study folder '{folder}' ({failure}); every node must "
+                    "write it: a folder on a file system they share (docs/howto/ray.md)"
+                )
+            probe = node_probe_path(folder, node["NodeID"])
+            if not probe.is_file() or probe.read_text() != node["NodeID"]:
+                raise ConfigError(
+                    f"--ray: {where} wrote into '{folder}' on a disk this machine does not see; the study "
+                    "folder must be on a file system every node shares (docs/howto/ray.md)"
+                )
+    finally:
+        for node in workers:
+            node_probe_path(folder, node["NodeID"]).unlink(missing_ok=True)
+
+
+def node_probe_path(folder: Path, node_id: str) -> Path:
+    return folder / f".node-check-{node_id}"
+
+
+def write_node_probe(folder: Path, node_id: str) -> str | None:
+    """On a node: its id written into `folder` (made if missing); None, or why it could not be written."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(node_probe_path(folder, node_id), node_id)
+    except OSError as err:
+        return err.strerror or str(err)
+    return None
+
+
+def on_node(folder: Path, label: str, fn: Callable[..., Any], *args: Any) -> tuple[Any, float]:
+    """A Ray job on its node: a row of the run folder's nodes.csv for where it runs, then timed(fn, *args)."""
+    import ray
+
+    store = RunStore(folder)
+    row = {
+        "started_utc": datetime.now(UTC).isoformat(timespec="seconds"),
+        "generations_done": store.completed_generations(),
+        "job": label,
+        "hostname": socket.gethostname(),
+        "node_ip": ray.util.get_node_ip_address(),
+        "ray_node_id": ray.get_runtime_context().get_node_id(),
+    }
+    text = io.StringIO()
+    writer = csv.DictWriter(text, NODE_COLUMNS, lineterminator="\n")
+    if not store.nodes_path.exists():
+        writer.writeheader()
+    writer.writerow(row)
+    earlier = store.nodes_path.read_text() if store.nodes_path.exists() else ""
+    atomic_write_text(store.nodes_path, earlier + text.getvalue())
+    return timed(fn, *args)
 
 
 def timed(fn: Callable[..., Any], *args: Any) -> tuple[Any, float]:

@@ -10,7 +10,10 @@ importing the layers that define them (eacorl.utils.registry).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import math
+import sys
 import types
 import typing
 from collections.abc import Mapping, Sequence
@@ -21,7 +24,7 @@ from typing import Any, Literal
 import yaml
 
 from eacorl.config.schema import DEFAULT_TASK, ConfigError, RunCfg
-from eacorl.config.task_def import resolve_task
+from eacorl.config.task_def import TaskDef, resolve_task
 from eacorl.utils.atomic import atomic_write_text
 from eacorl.utils.registry import is_import_path, registered_names, unknown_name
 
@@ -46,7 +49,8 @@ def load_config(
     config_file: str | Path | None = None,
     overrides: Sequence[str] = (),
 ) -> RunCfg:
-    """A task's RunCfg: dataclass defaults < the task's robot < preset (name or .yaml) < file < overrides.
+    """A task's RunCfg: dataclass defaults < the task's robot and defaults < preset (name or .yaml) < file <
+    overrides.
 
     preset None applies no preset (the dataclass defaults: the original study's); the CLI passes the
     task's `default_preset` when given none.
@@ -55,12 +59,19 @@ def load_config(
     cfg = compose_config(
         task,
         definition.config,
-        defaults={"design": {"robot": str(definition.robot)}},
+        defaults=task_defaults(definition),
         preset=None if preset is None else definition.preset_file(preset),
         config_file=config_file,
         overrides=overrides,
     )
     return check_names(cfg)
+
+
+def task_defaults(definition: TaskDef) -> dict[str, Any]:
+    """The config values a task sets under its presets: its robot, then its own `defaults`."""
+    raw: dict[str, Any] = {"design": {"robot": str(definition.robot)}}
+    _merge(raw, _plain({section: dict(fields) for section, fields in (definition.defaults or {}).items()}))
+    return raw
 
 
 def load_run_config(path: str | Path) -> RunCfg:
@@ -113,12 +124,12 @@ def compose_config(
     raw: dict[str, Any] = {"task": task}
     _merge(raw, _renamed(_plain(defaults or {})))
     if preset is not None:
-        _merge(raw, _renamed(_yaml_mapping(preset.read_text(), f"preset '{preset}'")))
+        _merge(raw, _renamed(_yaml_file(preset, f"preset '{preset}'")))
     if config_file is not None:
         path = Path(config_file)
         if not path.is_file():
             raise ConfigError(f"config file '{path}' does not exist")
-        _merge(raw, _renamed(_yaml_mapping(path.read_text(), f"config file '{path}'")))
+        _merge(raw, _renamed(_yaml_file(path, f"config file '{path}'")))
     for item in overrides:
         _apply_override(raw, item)
     if raw["task"] != task:
@@ -131,7 +142,7 @@ def read_config_file(path: str | Path) -> dict[str, Any]:
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"config file '{path}' does not exist")
-    raw = _yaml_mapping(path.read_text(), f"config file '{path}'")
+    raw = _yaml_file(path, f"config file '{path}'")
     raw.setdefault("task", DEFAULT_TASK)
     return raw
 
@@ -162,11 +173,19 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _yaml_file(path: Path | Traversable, where: str) -> dict[str, Any]:
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as err:
+        raise ConfigError(f"{where} cannot be read: {err}") from None
+    return _yaml_mapping(text, where)
+
+
 def _yaml_mapping(text: str, where: str) -> dict[str, Any]:
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as err:
-        raise ConfigError(f"{where} is not valid YAML: {err}") from None
+        raise ConfigError(f"{where} is not valid YAML: {' '.join(str(err).split())}") from None
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -197,7 +216,7 @@ def _apply_override(raw: dict[str, Any], item: str) -> None:
     key, sep, text = item.partition("=")
     if not sep or not key.strip():
         raise ConfigError(
-            f"override '{item}' must look like section.field=value (e.g. evolution.population_size=8)"
+            f"override {item!r} must look like section.field=value (e.g. evolution.population_size=8)"
         )
     try:
         value = yaml.safe_load(text)
@@ -209,7 +228,7 @@ def _apply_override(raw: dict[str, Any], item: str) -> None:
     for part in parts[:-1]:
         node = node.setdefault(part, {})
         if not isinstance(node, dict):
-            raise ConfigError(f"override '{item}': '{part}' is not a section")
+            raise ConfigError(f"override {item!r}: {part!r} is not a section")
     node[parts[-1]] = value
 
 
@@ -221,8 +240,10 @@ def _from_dict(cls: type, data: Any, path: str, extra: dict[str, Any] | None = N
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = set(data) - set(fields)
     if unknown:
-        name = sorted(unknown)[0]
-        raise ConfigError(f"{_join(path, name)}: unknown field; allowed fields: {', '.join(fields)}")
+        name = sorted(map(str, unknown))[0]
+        # A name that is no identifier (a typo's control character, a newline) is quoted: one line.
+        shown = name if name.isidentifier() else repr(name)
+        raise ConfigError(f"{_join(path, shown)}: unknown field; allowed fields: {', '.join(fields)}")
     kwargs = dict(extra or {})
     for name, value in data.items():
         kwargs[name] = _coerce(hints[name], value, _join(path, name))
@@ -230,6 +251,15 @@ def _from_dict(cls: type, data: Any, path: str, extra: dict[str, Any] | None = N
         return cls(**kwargs)
     except ConfigError as err:
         raise ConfigError(f"{_join(path, str(err))}" if path else str(err)) from None
+
+
+_FLOAT_MAX = sys.float_info.max
+
+
+def _short(value: Any) -> str:
+    """A value as an error message shows it: a number of hundreds of digits cut to its first ones."""
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:20]}... ({len(text)} characters)"
 
 
 def _join(path: str, name: str) -> str:
@@ -260,6 +290,8 @@ def _coerce(hint: Any, value: Any, path: str) -> Any:
         if len(value) != len(args):
             raise ConfigError(f"{path}: expected {len(args)} values, got {len(value)}")
         return tuple(_coerce(a, v, f"{path}[{i}]") for i, (a, v) in enumerate(zip(args, value, strict=True)))
+    if origin is dict and isinstance(value, dict):  # its type is the dataclass's to check
+        return {k: _coerce(args[1], v, f"{path}.{k}") for k, v in value.items()}
     if hint is bool:
         if not isinstance(value, bool):
             raise ConfigError(f"{path}: expected true or false, got {value!r}")
@@ -271,13 +303,15 @@ def _coerce(hint: Any, value: Any, path: str) -> Any:
     if hint is float:
         if isinstance(value, str):
             # YAML 1.1 reads '1e-5' (no dot) as a string.
-            try:
-                return float(value)
-            except ValueError:
-                pass
+            with contextlib.suppress(ValueError):
+                value = float(value)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(f"{path}: expected a number, got {value!r}")
-        return float(value)
+        # Overflow: an integer past a float's range; infinity and NaN would reach the run unchecked.
+        number = float(value) if -_FLOAT_MAX <= value <= _FLOAT_MAX else math.nan
+        if not math.isfinite(number):
+            raise ConfigError(f"{path}: expected a finite number, got {_short(value)}")
+        return number
     if hint is str:
         if not isinstance(value, str):
             raise ConfigError(f"{path}: expected a string, got {value!r}")

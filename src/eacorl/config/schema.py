@@ -33,8 +33,18 @@ class DesignCfg:
     # Costs computed per design beside its fitness, each a generations.csv column cost_<name> (registered
     # names, eacorl.design.costs: parts-changed, price, added-mass, factor-distance, or a package's own).
     costs: tuple[str, ...] = ()
+    # Every design joint's default torque limit tau_default (the design map's `limits`, or the model's
+    # actuator with model_actuators: use) is multiplied by this before the design's factor applies:
+    # tau_max(d) = scale * tau_default * d, in every actuator model (a motor drive's constants follow from
+    # it). 1 is the robot as its design map states it; task chinup-weak is RH5 at 0.7.
+    torque_limit_scale: float = 1.0
 
     def __post_init__(self) -> None:
+        require(
+            self.torque_limit_scale > 0,
+            "torque_limit_scale",
+            f"must be a positive number, got {self.torque_limit_scale}",
+        )
         if self.bounds is not None:
             lo, hi = self.bounds
             require(0 < lo < hi, "bounds", f"need 0 < lower < upper, got [{lo}, {hi}]")

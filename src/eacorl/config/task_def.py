@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
@@ -29,7 +29,8 @@ _NAME = re.compile(r"[A-Za-z0-9_-]+")  # run folders are named after it
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class TaskDef:
-    """One task. Every field but `presets`, `default_preset` and `oracle` is required.
+    """One task. Every field but `presets`, `default_preset`, `oracle`, `camera`, `defaults` and `note` is
+    required.
 
     Fields default to None only so that a missing one is a ConfigError naming it, not a TypeError.
     """
@@ -47,6 +48,11 @@ class TaskDef:
     # The model's camera that `eacorl play` and the report's filmstrips film from unless --camera says
     # otherwise (a tracking one for a robot that runs away); None: a side view that stays put.
     camera: str | None = None
+    # Config values of the task's own, under its presets (as its robot is), by section: a variant of
+    # another task is that task with these, e.g. {"design": {"torque_limit_scale": 0.7}}.
+    defaults: Mapping[str, Mapping[str, Any]] | None = None
+    # What sets the task apart, in a sentence or two: `eacorl config` prints it above the config.
+    note: str | None = None
 
     def __post_init__(self) -> None:
         if isinstance(self.presets, str):  # a folder given as a string is meant as a path
@@ -85,6 +91,12 @@ class TaskDef:
         if not isinstance(self.robot, str | Path) or not str(self.robot):
             raise ConfigError(
                 f"{where}: no robot (robot=...): a robot shipped with eacorl, or the path of a design map"
+            )
+        sections = self.defaults if self.defaults is not None else {}
+        if not isinstance(sections, Mapping) or not all(isinstance(v, Mapping) for v in sections.values()):
+            raise ConfigError(
+                f"{where}: defaults must map config sections to their fields, e.g. "
+                f"{{'design': {{'torque_limit_scale': 0.7}}}}, got {self.defaults!r}"
             )
         if self.presets is not None and not self.presets.is_dir():
             raise ConfigError(f"{where}: presets folder '{self.presets}' does not exist")

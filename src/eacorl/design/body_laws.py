@@ -38,17 +38,14 @@ import dataclasses
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import mujoco
 import numpy as np
 
 from eacorl.design.errors import DesignError
-from eacorl.design.hardware import HardwareValue
-from eacorl.design.laws import LawOptions, ModelEdit, ModelLaw, Targets, body_id, bound_figures
-
-if TYPE_CHECKING:
-    from eacorl.design.design_space import DesignGroup
+from eacorl.design.laws import DesignGroup, LawOptions, ModelEdit, ModelLaw, Targets, body_id, bound_figures
+from eacorl.design.quantities import HardwareValue
 
 _TOL = 1e-6  # lengths (m) that count as zero
 # A geom's axis counts as along (or across) the link axis within this angle: stock models place capsules by

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -94,7 +95,9 @@ def parse_catalog(raw: object, kind: str, where: str) -> Catalog:
         raise DesignError(f"{where}: 'catalog' must be a mapping with keys {sorted(_CATALOG_KEYS)}")
     unknown = set(raw) - _CATALOG_KEYS
     if unknown:
-        raise DesignError(f"{where}: unknown keys {sorted(unknown)}; allowed: {sorted(_CATALOG_KEYS)}")
+        raise DesignError(
+            f"{where}: unknown keys {sorted(unknown, key=str)}; allowed: {sorted(_CATALOG_KEYS)}"
+        )
     parts = raw.get("parts")
     if not isinstance(parts, list) or not parts:
         raise DesignError(f"{where}: its catalog lists no parts ('parts' must be a non-empty list)")
@@ -115,9 +118,9 @@ def _part(raw: object, kind: str, series: str, where: str) -> Part:
         raise DesignError(f"{where}: a part must be a mapping with its '{key}', got {raw!r}")
     stray = set(raw) - allowed
     if stray:
-        raise DesignError(f"{where}: unknown keys {sorted(stray)}; allowed: {sorted(allowed)}")
+        raise DesignError(f"{where}: unknown keys {sorted(stray, key=str)}; allowed: {sorted(allowed)}")
     value = raw[key]
-    if not (_is_number(value) and value > 0):
+    if not (is_finite_number(value) and value > 0):
         raise DesignError(f"{where}: {key} = {value!r} must be a positive number")
     part = Part(float(value), _LABELS[kind].format(value), str(raw.get("part", "")), series)
     where = f"{where} ('{part.name}')"
@@ -129,15 +132,19 @@ def _figure(raw: Mapping[str, Any], figure: str, where: str) -> float | None:
     value = raw.get(figure, _UNKNOWN)
     if value == _UNKNOWN:
         return None
-    valid = _is_number(value) and (0 < value <= 1 if figure == "efficiency" else value >= 0)
+    valid = is_finite_number(value) and (0 < value <= 1 if figure == "efficiency" else value >= 0)
     if not valid:
         need = "a number in (0, 1]" if figure == "efficiency" else "a non-negative number"
         raise DesignError(f"{where}: {figure} = {value!r} must be {need}, or '{_UNKNOWN}'")
     return float(value)
 
 
-def _is_number(value: object) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+def is_finite_number(value: object) -> bool:
+    """A number a float holds, not infinite nor NaN (YAML reads 1e999 as infinity, and keeps an integer of
+    hundreds of digits, past a float's range)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    return abs(value) <= sys.float_info.max and math.isfinite(value)
 
 
 def same_factor(a: float, b: float) -> bool:

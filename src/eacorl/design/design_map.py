@@ -47,7 +47,7 @@ import yaml
 
 from eacorl.config.schema import RunCfg
 from eacorl.design.actuators import DEFAULT_ACTUATOR_MODEL, actuator_mode, get_actuator_model
-from eacorl.design.catalog import parse_catalog
+from eacorl.design.catalog import is_finite_number, parse_catalog
 from eacorl.design.costs import cost_class
 from eacorl.design.design_space import (
     DesignError,
@@ -77,6 +77,16 @@ class DesignMap:
     kd: np.ndarray  # PD damping (N·m·s/rad)
     model_actuators: str = "replace"  # eacorl.design.actuators.ACTUATOR_MODES
     actuator_model: str = DEFAULT_ACTUATOR_MODEL  # how the limits act: eacorl.design.actuators.ActuatorModel
+    # Multiplies every default torque limit (`torque`, or the model's actuator's) where the robot is built:
+    # tau_max(d) = torque_limit_scale * tau_default * d (the run's design.torque_limit_scale).
+    torque_limit_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not (is_finite_number(self.torque_limit_scale) and self.torque_limit_scale > 0):
+            raise DesignError(
+                f"design map '{self.path}': torque_limit_scale = {self.torque_limit_scale!r} must be a "
+                "positive number"
+            )
 
 
 def shipped_robot(name: str) -> Path:
@@ -145,7 +155,9 @@ def load_design_map(
     try:
         raw = yaml.safe_load(path.read_text())
     except yaml.YAMLError as err:
-        raise DesignError(f"design map '{path}' is not valid YAML: {err}") from None
+        raise DesignError(f"design map '{path}' is not valid YAML: {' '.join(str(err).split())}") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise DesignError(f"design map '{path}' cannot be read: {err}") from None
     where = f"design map '{path}'"
     limits_model = get_actuator_model(actuator_model, where)
     if not isinstance(raw, dict):
@@ -167,7 +179,10 @@ def load_design_map(
     groups = [_group(g, where) for g in raw["groups"]]
     driven = {j for g in groups if isinstance(g.design_law, ActuatorLaw) for j in g.joints}
     fixed = [str(j) for j in raw["limits"] if j not in driven]
-    space = DesignSpace(groups, limits_model.rotor, fixed)
+    try:
+        space = DesignSpace(groups, limits_model.rotor, fixed)
+    except DesignError as err:
+        raise DesignError(f"{where}: {err}") from None
     weighed = any(a.catalog is not None and a.catalog.gives("mass") for g in groups for a in g.actuators)
     if weighed or any(g.design_law.reads_model for g in groups):
         space = _bind(space, model_path, where)
@@ -225,7 +240,7 @@ def _bind_part_masses(group: DesignGroup, model: mujoco.MjModel, where: str) -> 
 def _check_keys(raw: dict, allowed: set[str], where: str, required: set[str]) -> None:
     unknown = set(raw) - allowed
     if unknown:
-        raise DesignError(f"{where}: unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
+        raise DesignError(f"{where}: unknown keys {sorted(unknown, key=str)}; allowed: {sorted(allowed)}")
     missing = required - set(raw)
     if missing:
         raise DesignError(f"{where}: missing keys {sorted(missing)}")
@@ -257,14 +272,20 @@ def _group(raw: object, where: str) -> DesignGroup:
     ):
         raise DesignError(f"{at}: bounds must be [lower, upper], got {bounds!r}")
     actuators = []
-    for act in raw.get("actuators", []):
+    listed = raw.get("actuators", [])
+    if not isinstance(listed, list):
+        raise DesignError(f"{at}: 'actuators' must be a list of actuators, got {listed!r}")
+    for act in listed:
+        if not isinstance(act, dict):
+            raise DesignError(f"{at}: each actuator must be a mapping with keys {sorted(_ACTUATOR_KEYS)}")
         _check_keys(act, _ACTUATOR_KEYS | {_CATALOG}, f"{at}, actuator", required=_ACTUATOR_KEYS)
         act_at = f"{at}, actuator '{act['name']}'"
+        if not (is_finite_number(act["original"]) and act["original"] > 0):
+            raise DesignError(f"{act_at}: original = {act['original']!r} must be a positive number")
         catalog = parse_catalog(act[_CATALOG], str(act["kind"]), act_at) if _CATALOG in act else None
+        joints = _names(act["joints"], "joints", act_at)
         actuators.append(
-            HardwareActuator(
-                str(act["name"]), str(act["kind"]), float(act["original"]), tuple(act["joints"]), catalog
-            )
+            HardwareActuator(str(act["name"]), str(act["kind"]), float(act["original"]), joints, catalog)
         )
     targets = {t.value: () for t in Targets}
     targets[target] = _names(raw[target], target, at)
@@ -296,7 +317,9 @@ def _per_joint(
         raise DesignError(f"{where}: expected a mapping joint -> {{{', '.join(fields)}}}")
     stray = set(raw) - set(space.joints)
     if stray:
-        raise DesignError(f"{where}: joints {sorted(stray)} are in no design group and have no limits")
+        raise DesignError(
+            f"{where}: joints {sorted(stray, key=str)} are in no design group and have no limits"
+        )
     columns = []
     for field in fields:
         values = []
@@ -310,11 +333,7 @@ def _per_joint(
                 values.append(math.nan)
                 continue
             value = entry[field]
-            valid = (
-                isinstance(value, int | float)
-                and math.isfinite(value)
-                and (value > 0 or (not positive and value == 0))
-            )
+            valid = is_finite_number(value) and (value > 0 or (not positive and value == 0))
             if not valid:
                 sign = "positive" if positive else "non-negative"
                 raise DesignError(f"{where}: joint '{joint}' {field} = {value!r} must be a {sign} number")
@@ -324,10 +343,15 @@ def _per_joint(
 
 
 def design_map_for(
-    robot: str, bounds: tuple[float, float] | None, actuator_model: str, costs: Sequence[str] = ()
+    robot: str,
+    bounds: tuple[float, float] | None,
+    actuator_model: str,
+    costs: Sequence[str] = (),
+    torque_limit_scale: float = 1.0,
 ) -> DesignMap:
-    """The design map of a run: the robot's map with the run's common bounds, actuator model and costs
-    (registered names, eacorl.design.costs, each checked to find the figures it needs in the map)."""
+    """The design map of a run: the robot's map with the run's common bounds, actuator model, costs
+    (registered names, eacorl.design.costs, each checked to find the figures it needs in the map) and scale
+    of its default torque limits."""
     design_map = load_design_map(robot, actuator_model=actuator_model)
     space = design_map.space
     if bounds is not None:
@@ -340,10 +364,13 @@ def design_map_for(
     named = {name: cost_class(name)() for name in costs}
     for name, cost in named.items():
         cost.check(space, f"design.costs: cost '{name}', design map '{design_map.path}'")
-    return replace(design_map, space=space.with_costs(named))
+    return replace(design_map, space=space.with_costs(named), torque_limit_scale=torque_limit_scale)
 
 
 def design_map_of(cfg: RunCfg) -> DesignMap:
-    """The design map a run's config selects: its robot, with the config's bounds, actuator model and
-    costs."""
-    return design_map_for(cfg.design.robot, cfg.design.bounds, cfg.design.actuator_model, cfg.design.costs)
+    """The design map a run's config selects: its robot, with the config's bounds, actuator model, costs
+    and torque-limit scale."""
+    design = cfg.design
+    return design_map_for(
+        design.robot, design.bounds, design.actuator_model, design.costs, design.torque_limit_scale
+    )

@@ -18,150 +18,26 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
-from eacorl.design.catalog import Catalog, Part, same_factor
+from eacorl.design.catalog import same_factor
 from eacorl.design.errors import DesignError
-from eacorl.design.hardware import HARDWARE_KINDS
-from eacorl.design.laws import ActuatorLaw, DesignLaw, LawOptions, ModelLaw, ScaledLimits, Targets, get_law
+from eacorl.design.laws import ActuatorLaw, DesignGroup, ModelLaw, ScaledLimits
 from eacorl.design.part_mass import PART_MASS, PartMassOptions
+from eacorl.design.quantities import HardwareActuator
 
-if TYPE_CHECKING:
-    from eacorl.design.costs import Cost
-
-ACTUATOR_KINDS = ("rotational", "linear")
-
-
-@dataclass(frozen=True)
-class HardwareActuator:
-    """An original actuator: a rotational ratio 1:N (times d) or a screw pitch in mm (divided by d); with a
-    catalog, the parts it can be built with, each of the factor its value makes of the original."""
-
-    name: str
-    kind: str
-    original: float
-    joints: tuple[str, ...]
-    catalog: Catalog | None = None
-    bodies: tuple[str, ...] = ()  # the body each joint moves, read from the model where its parts give masses
-
-    def part_factor(self, part: Part) -> float:
-        return HARDWARE_KINDS[self.kind].factor(self.original, part.value)
-
-    def part_at(self, factor: float) -> Part | None:
-        """Its catalog's part of the group factor `factor`; None without a catalog or a part there."""
-        if self.catalog is None:
-            return None
-        return next((p for p in self.catalog.parts if same_factor(self.part_factor(p), factor)), None)
+# DesignGroup and HardwareActuator live below (eacorl.design.laws, eacorl.design.quantities), where the laws
+# that act on them are; they are named here too, where a design space is built from them.
+__all__ = ["DesignCost", "DesignError", "DesignGroup", "DesignSpace", "HardwareActuator", "part_mass_group"]
 
 
-@dataclass(frozen=True)
-class DesignGroup:
-    """One design factor: the joints or bodies it acts on (which of the two: its law's `targets`)."""
+class DesignCost(Protocol):
+    """What a design space asks of each of its costs; eacorl.design.costs.Cost is the base class of one
+    (it names the space in its signature, so the space names only this)."""
 
-    name: str
-    joints: tuple[str, ...]
-    lower: float
-    upper: float
-    law: str = "gear_ratio"
-    actuators: tuple[HardwareActuator, ...] = ()  # an actuator law's original drives in hardware units
-    bodies: tuple[str, ...] = ()
-    options: LawOptions | None = None  # the law's own settings; None: its defaults
-    # The factors its actuators' catalogs offer, ascending (the factors every catalog has a part of); ()
-    # without a catalog: any factor within the bounds.
-    catalog_factors: tuple[float, ...] = field(init=False, default=())
-
-    def __post_init__(self) -> None:
-        where = f"design group '{self.name}'"
-        try:
-            law = get_law(self.law)
-        except DesignError as err:
-            raise DesignError(f"{where}: {err}") from None
-        named = {target.value: getattr(self, target.value) for target in Targets}
-        key = law.targets.value
-        if not named[key]:
-            raise DesignError(f"{where} has no {key} (law {self.law} acts on {key})")
-        stray = [k for k, v in named.items() if v and k != key]
-        if stray:
-            raise DesignError(f"{where}: law {self.law} acts on {key}; it takes no {stray[0]}")
-        if not (math.isfinite(self.lower) and math.isfinite(self.upper) and 0.0 < self.lower < self.upper):
-            raise DesignError(f"{where}: bounds [{self.lower}, {self.upper}] must satisfy 0 < lower < upper")
-        if self.options is None:
-            object.__setattr__(self, "options", law.parse_options({}, where))
-        elif type(self.options) is not law.options_type:
-            raise DesignError(f"{where}: options {self.options!r} are not law {self.law}'s")
-        if self.actuators and not isinstance(law, ActuatorLaw):
-            raise DesignError(f"{where}: law {self.law} drives no actuators; it takes no 'actuators'")
-        for act in self.actuators:
-            if act.kind not in ACTUATOR_KINDS:
-                raise DesignError(
-                    f"{where}, actuator '{act.name}': kind '{act.kind}' is not one of {list(ACTUATOR_KINDS)}"
-                )
-            if not (math.isfinite(act.original) and act.original > 0):
-                raise DesignError(f"actuator '{act.name}': original value {act.original} must be positive")
-            stray_joints = set(act.joints) - set(self.joints)
-            if stray_joints:
-                raise DesignError(
-                    f"actuator '{act.name}' names joints {sorted(stray_joints)} that are not in group "
-                    f"'{self.name}'"
-                )
-        object.__setattr__(self, "catalog_factors", self._catalog_factors(where))
-
-    def _catalog_factors(self, where: str) -> tuple[float, ...]:
-        listed = [a for a in self.actuators if a.catalog is not None]
-        for act in listed:
-            _check_catalog(act, self.lower, self.upper, f"{where}, actuator '{act.name}'")
-        if not listed:
-            return ()
-        first, others = listed[0], listed[1:]
-        factors = sorted(first.part_factor(p) for p in first.catalog.parts)
-        shared = tuple(f for f in factors if all(a.part_at(f) is not None for a in others))
-        if not shared:
-            offers = "; ".join(
-                f"'{a.name}' {', '.join(f'{a.part_factor(p):.4g}' for p in a.catalog.parts)}" for a in listed
-            )
-            raise DesignError(f"{where}: its actuators' catalogs share no factor (offered: {offers})")
-        return shared
-
-    def part_index(self, factor: float) -> int | None:
-        """Which of `catalog_factors` `factor` is; None: none (or no catalog)."""
-        return next((k for k, f in enumerate(self.catalog_factors) if same_factor(f, factor)), None)
-
-    @property
-    def design_law(self) -> DesignLaw:
-        return get_law(self.law)
-
-    @property
-    def targets(self) -> tuple[str, ...]:
-        """The joints or bodies the group acts on."""
-        return getattr(self, self.design_law.targets.value)
-
-
-def _check_catalog(act: HardwareActuator, lower: float, upper: float, where: str) -> None:
-    """An actuator's parts within its group's bounds; the figures that act on the motion of all or none."""
-    assert act.catalog is not None
-    for part in act.catalog.parts:
-        factor = act.part_factor(part)
-        if not lower <= factor <= upper:
-            raise DesignError(
-                f"{where}: part '{part.name}' is the factor {factor:.4g}, outside the group's bounds "
-                f"[{lower:g}, {upper:g}]"
-            )
-    for figure in ("mass", "reflected_inertia"):
-        lacking = act.catalog.lacking(figure)
-        if lacking is not None and any(getattr(p, figure) is not None for p in act.catalog.parts):
-            raise DesignError(
-                f"{where}: part '{lacking.name}' gives no {figure} and others do; a part's {figure} acts on "
-                "the motion: give every part's, or none"
-            )
-    if act.catalog.gives("mass") and act.part_at(1.0) is None:
-        original = HARDWARE_KINDS[act.kind].pattern.format(act.original)
-        raise DesignError(
-            f"{where}: its parts give masses, which act as their difference from the original part's (the "
-            f"model holds that one): list the original ({original}) with its mass"
-        )
+    def values(self, space: DesignSpace, designs: np.ndarray) -> np.ndarray: ...
 
 
 class DesignSpace:
@@ -179,7 +55,7 @@ class DesignSpace:
         groups: Sequence[DesignGroup],
         physical_actuators: bool = False,
         fixed_joints: Sequence[str] = (),
-        costs: Mapping[str, Cost] | None = None,
+        costs: Mapping[str, DesignCost] | None = None,
     ) -> None:
         if not groups:
             raise DesignError("a design space needs at least one group")
@@ -384,7 +260,7 @@ class DesignSpace:
                     if part is not None:
                         armature[n, cols] = part.reflected_inertia
 
-    def with_costs(self, costs: Mapping[str, Cost]) -> DesignSpace:
+    def with_costs(self, costs: Mapping[str, DesignCost]) -> DesignSpace:
         """The same space recording `costs` beside each design's fitness."""
         return DesignSpace(self.groups, self.physical_actuators, self.fixed_joints, costs)
 

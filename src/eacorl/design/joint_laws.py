@@ -11,17 +11,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import mujoco
 import numpy as np
 
 from eacorl.design.errors import DesignError
-from eacorl.design.hardware import HardwareValue
-from eacorl.design.laws import LawOptions, ModelEdit, ModelLaw, Targets, bound_figures, joint_id
-
-if TYPE_CHECKING:
-    from eacorl.design.design_space import DesignGroup
+from eacorl.design.laws import DesignGroup, LawOptions, ModelEdit, ModelLaw, Targets, bound_figures, joint_id
+from eacorl.design.quantities import HardwareValue
 
 # The hardware kind of a spring on each joint type that a spring can act on.
 _SPRING_KINDS = {

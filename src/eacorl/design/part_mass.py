@@ -14,18 +14,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import mujoco
 import numpy as np
 
 from eacorl.design.catalog import same_factor
 from eacorl.design.errors import DesignError
-from eacorl.design.hardware import HardwareValue
-from eacorl.design.laws import LawOptions, ModelEdit, ModelLaw, Targets, body_id, register_law
-
-if TYPE_CHECKING:
-    from eacorl.design.design_space import DesignGroup
+from eacorl.design.laws import DesignGroup, LawOptions, ModelEdit, ModelLaw, Targets, body_id, register_law
+from eacorl.design.quantities import HardwareValue
 
 
 @dataclass(frozen=True)

@@ -2,15 +2,10 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
-from eacorl.design.hardware import HARDWARE_KINDS, HardwareValue
-from eacorl.design.laws import ActuatorLaw, ScaledLimits
-
-if TYPE_CHECKING:
-    from eacorl.design.design_space import DesignGroup
+from eacorl.design.laws import ActuatorLaw, DesignGroup, ScaledLimits
+from eacorl.design.quantities import HARDWARE_KINDS, HardwareValue
 
 
 def gear_ratio_law(

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from eacorl.config.schema import ConfigError
+from eacorl.utils.protocols import positional_arity_ok, refused, warn_adapted
 from eacorl.utils.registry import Registry
 
 if TYPE_CHECKING:
@@ -33,13 +34,26 @@ AUTO = "auto"
 
 @dataclass(frozen=True)
 class Backend:
+    """A physics backend, registered by name (register_backend, or the entry point group eacorl.backends):
+    what `sim.backend` selects. Part of the extension protocols (eacorl.utils.protocols.API_VERSION).
+
+    Attributes:
+        name: Its name, as sim.backend selects it.
+        description: One line: what simulates, and where.
+        build: (config, robot, number of environments, the task or None) -> a Simulator
+            (eacorl.envs.simulator); the task is there for a backend that sizes its arrays by probing the
+            task's start states (Task.reset_state), else unused.
+        runs_on: Whether it can run on a run's device ('cpu', 'cuda:0'); sim.backend=auto asks.
+        tensors: (config) -> the device and dtype of the simulator's state tensors, on which a task keeps its
+            constants: a task is built before its simulator (simulator_tensors). None only in a Backend
+            written to API 1, which a run of a task that asks it refuses.
+    """
+
     name: str
-    description: str  # one line: what simulates, and where
-    # (config, robot, number of environments, the task, whose start states a backend may probe, or None)
+    description: str
     build: Callable[[RunCfg, Robot, int, Task | None], Simulator]
-    runs_on: Callable[[str], bool]  # whether it can run on a run's device ('cpu', 'cuda:0'); auto asks
-    # (config) -> the device and dtype of the simulator's state tensors, on which a task keeps its constants
-    tensors: Callable[[RunCfg], tuple[torch.device, torch.dtype]]
+    runs_on: Callable[[str], bool]
+    tensors: Callable[[RunCfg], tuple[torch.device, torch.dtype]] | None = None
 
 
 BACKENDS: Registry[Backend] = Registry(
@@ -72,13 +86,43 @@ def make_simulator(
 ) -> Simulator:
     """The run's simulator of `robot` with cfg.env.num_envs environments (or num_envs). Given the task
     (built first, on simulator_tensors), a backend that sizes its arrays by a probe starts it where the task
-    starts its episodes."""
-    return resolve_backend(cfg).build(cfg, robot, num_envs or cfg.env.num_envs, task)
+    starts its episodes.
+
+    The task is held to its protocol first (eacorl.envs.task.checked_task), and a backend's build of API 1,
+    (config, robot, number of environments), is called without it, with a FutureWarning.
+    """
+    from eacorl.envs.task import checked_task  # here: naming a backend imports no torch
+
+    backend = resolve_backend(cfg)
+    n = num_envs or cfg.env.num_envs
+    if positional_arity_ok(backend.build, 4) is False:
+        if not positional_arity_ok(backend.build, 3):
+            raise refused(
+                f"backend '{backend.name}'",
+                "Backend.build cannot be called as build(cfg, robot, num_envs, task)",
+                "give it those arguments (eacorl.envs.backends.Backend)",
+            )
+        warn_adapted(
+            f"backend '{backend.name}'",
+            "Backend.build(cfg, robot, num_envs)",
+            "passes build(cfg, robot, num_envs, task) (the task, or None, whose start states it may probe)",
+            "add the argument task",
+        )
+        return backend.build(cfg, robot, n)
+    return backend.build(cfg, robot, n, None if task is None else checked_task(task, cfg.task))
 
 
 def simulator_tensors(cfg: RunCfg) -> tuple[torch.device, torch.dtype]:
     """The device and dtype of the state tensors of the run's simulator, before it is built."""
-    return resolve_backend(cfg).tensors(cfg)
+    backend = resolve_backend(cfg)
+    if backend.tensors is None:
+        raise refused(
+            f"backend '{backend.name}'",
+            "its Backend has no tensors: since API 2 a task is built before its simulator, on the device "
+            "and dtype Backend.tensors(cfg) names",
+            "add tensors=(cfg) -> (torch.device, torch.dtype) of its simulator's state",
+        )
+    return backend.tensors(cfg)
 
 
 def _cpu_tensors(cfg: RunCfg) -> tuple[torch.device, torch.dtype]:

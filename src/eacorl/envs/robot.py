@@ -73,10 +73,11 @@ class Robot:
         self.actuator_model = get_actuator_model(design_map.actuator_model, f"design map '{design_map.path}'")
         # Motor drives on the joints an actuator law scales (fixed joints: no law models their drive).
         self.motor_drives = self.actuator_model.voltage_limited & (self.space.joint_group >= 0)
+        scale = design_map.torque_limit_scale
         installed = actuator_mode(design_map.model_actuators, f"design map '{design_map.path}'").install(
             spec,
             joints,
-            design_map.torque,
+            design_map.torque * scale,  # NaN (the model's actuator gives it) stays NaN
             design_map.kp,
             design_map.kd,
             np.where(self.motor_drives, design_map.velocity, np.nan),
@@ -138,7 +139,9 @@ class Robot:
         self.q_range = np.where(limited[:, None], m.jnt_range[joint_ids], [-np.inf, np.inf])
         self.kp = installed.kp
         self.kd = installed.kd
-        self.torque = installed.torque
+        # A figure the model's actuator gave is scaled here; every simulator writes each design's limits,
+        # tau_max(d) from this, into its model (write_limits), so the unscaled one installed never acts.
+        self.torque = np.where(np.isnan(design_map.torque), installed.torque * scale, installed.torque)
         self.velocity = design_map.velocity
         # Armature and passive damping at factor 1 are the model file's (the design map does not repeat them).
         self.armature = m.dof_armature[self.dof_adr].copy()

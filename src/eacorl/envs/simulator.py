@@ -5,19 +5,30 @@ Backends (eacorl.envs.backends): `BatchedSim` (C MuJoCo's threaded rollout on th
 share memory with the NumPy arrays MuJoCo writes) and `WarpSim` (MuJoCo Warp, all worlds of one model on a
 GPU, or on Warp's CPU device for tests). State tensors live on `device` in `dtype`; the env and every task
 compute on them there, so a GPU backend never copies state to the host.
+
+The protocol is public API (eacorl.utils.protocols.API_VERSION); another package's simulator comes in
+through a Backend (eacorl.envs.backends), and `checked_simulator` holds it to the protocol.
 """
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 import torch
 
 from eacorl.envs.robot import Robot
+from eacorl.utils.protocols import described, positional_arity_ok, refused
 
 
 class Simulator(Protocol):
+    """N environments of one robot, one design per group of environments, stepped together.
+
+    Every attribute is set when it is built (the state views by its constructor, the design figures by
+    its first set_designs, of the original design); the [N, ...] tensors are views that step(), set_state()
+    and reset_where() update in place, on `device` in `dtype`.
+    """
+
     robot: Robot
     num_envs: int
     decimation: int
@@ -53,3 +64,34 @@ class Simulator(Protocol):
     def step(self, control: torch.Tensor) -> None:
         """Hold the actuator control [N, nu] for `decimation` physics steps of every environment."""
         ...
+
+
+# Each method of the protocol and the positional arguments it takes (self not counted).
+_METHODS = {"set_designs": 1, "set_state": 3, "reset_where": 3, "step": 1}
+# What API 2 (eacorl 0.2) added to API 1's simulator, and why: a simulator of API 1 lacks them.
+_ADDED = {
+    "reset_where": "the env resets its finished environments by a mask on the device, which a GPU backend "
+    "must not read on the host",
+    "drive_back_emf": "a motor drive compensates its back-EMF (Robot.drive_back_emf; zeros where none)",
+}
+
+
+def checked_simulator(sim: Any) -> Simulator:
+    """`sim` if it implements the Simulator protocol, else a ConfigError of one line naming what it lacks."""
+    where = f"simulator {described(sim)}"
+    for name, why in _ADDED.items():
+        if not hasattr(sim, name):
+            raise refused(
+                where,
+                f"it has no Simulator.{name}, which API 2 added ({why})",
+                "add it (eacorl.envs.simulator.Simulator)",
+            )
+    for name, count in _METHODS.items():
+        method = getattr(sim, name, None)
+        if not callable(method) or positional_arity_ok(method, count) is False:
+            raise refused(
+                where,
+                f"Simulator.{name} is missing or takes other arguments",
+                "implement it as eacorl.envs.simulator.Simulator does",
+            )
+    return sim

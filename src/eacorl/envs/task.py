@@ -8,15 +8,20 @@ no per-environment state, so the same task runs on the CPU and on a GPU backend.
 Action convention (shared by all tasks, applied by the env): the policy outputs [N, 2 J] for the J design
 joints, a position half and a velocity half; q* = q_home + task.action_scale * a_pos and
 qd* = task.velocity_scale * a_vel, clipped to the joint range and to +-qdot_max(d).
+
+The protocol is public API (eacorl.utils.protocols.API_VERSION): `checked_task` holds a task to it when its
+environments are built, adapting one written to API 1 (`reset_state(generator, n)`, eacorl 0.1).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 import torch
+
+from eacorl.utils.protocols import described, positional_arity_ok, refused, warn_adapted
 
 
 @dataclass(frozen=True)
@@ -87,18 +92,27 @@ class Task(Protocol):
 
     Construct it with the Robot it runs on (joint indices, home pose and ranges come from there) and the
     simulator's device and dtype, on which it keeps its constants. Every method is a pure function of its
-    arguments returning batched tensors on that device.
+    arguments returning batched tensors on that device. A task's environment factory (TaskDef.env) builds
+    it and hands it to `CodesignVecEnv`, which checks it (`checked_task`).
+
+    Attributes:
+        sites: Sites whose world positions the env tracks (Frame.site_pos); Robot adds their sensors.
+        contact_sensors: Contact forces the env tracks (Frame.contact_force).
+        reward_weights: Term name -> weight w_i of R = sum_i w_i r_i (dt scaling included).
+        penalty_terms: Regularisation terms (smoothness, effort, limits) that a penalty curriculum ramps in,
+            never the terms that define the task (CodesignCfg.penalty_curriculum_iterations).
+        action_scale: Rad (or m) of position target per unit action.
+        velocity_scale: Rad/s (or m/s) of velocity target per unit action.
+        clip_actions: Raw actions are clipped to +-clip_actions (NaN actions become 0).
     """
 
-    sites: tuple[str, ...]  # sites whose world positions the env tracks (Frame.site_pos); Robot adds sensors
-    contact_sensors: tuple[ContactSensor, ...]  # contact forces the env tracks (Frame.contact_force)
-    reward_weights: Mapping[str, float]  # term name -> weight w_i of R = sum_i w_i r_i (dt scaling included)
-    # Regularisation terms (smoothness, effort, limits): the ones a penalty curriculum ramps in, never the
-    # terms that define the task (CodesignCfg.penalty_curriculum_iterations).
+    sites: tuple[str, ...]
+    contact_sensors: tuple[ContactSensor, ...]
+    reward_weights: Mapping[str, float]
     penalty_terms: tuple[str, ...]
-    action_scale: float  # rad (or m) of position target per unit action
-    velocity_scale: float  # rad/s (or m/s) of velocity target per unit action
-    clip_actions: float  # raw actions are clipped to +-clip_actions (NaN actions become 0)
+    action_scale: float
+    velocity_scale: float
+    clip_actions: float
 
     def reset_state(
         self, generator: torch.Generator, n: int, designs: ResetDesigns
@@ -132,3 +146,77 @@ class Task(Protocol):
     def episode_metrics(self, frame: Frame) -> dict[str, torch.Tensor]:
         """Per-step [N] figures whose maximum over each episode the env logs as Episode_Metric/<name>."""
         ...
+
+
+# Each method of the protocol and the positional arguments it takes (self not counted).
+_METHODS = {
+    "reset_state": 3,
+    "observations": 1,
+    "reward_terms": 1,
+    "terminated": 1,
+    "success": 1,
+    "episode_metrics": 1,
+}
+_ATTRIBUTES = (
+    "sites",
+    "contact_sensors",
+    "reward_weights",
+    "penalty_terms",
+    "action_scale",
+    "velocity_scale",
+    "clip_actions",
+)
+
+
+class _ResetWithoutDesigns:
+    """A task written to API 1 as this protocol calls it: reset_state without the designs, whose starts
+    then cannot depend on them; everything else is the task's own."""
+
+    def __init__(self, task: Any) -> None:
+        self.task = task
+
+    def reset_state(
+        self, generator: torch.Generator, n: int, designs: ResetDesigns
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        return self.task.reset_state(generator, n)
+
+    def __getattr__(self, name: str) -> Any:
+        if name == "task":  # not set yet (copy and pickle build the object without __init__)
+            raise AttributeError(name)
+        return getattr(self.task, name)
+
+
+def checked_task(task: Any, where: str | None = None) -> Task:
+    """`task` held to the Task protocol before its environments run.
+
+    A task of API 1, whose `reset_state(generator, n)` takes no designs, comes back adapted (called without
+    them) with a FutureWarning; one without a method or attribute of the protocol, or whose method takes
+    other arguments, is a ConfigError of one line. `where` names the task in messages (its run's
+    `task` reference); its class is named beside it.
+    """
+    if isinstance(task, _ResetWithoutDesigns):
+        return task  # checked and adapted already (make_simulator, then the env)
+    where = f"task '{where}' ({described(task)})" if where else f"task {described(task)}"
+    for name in _ATTRIBUTES:
+        if not hasattr(task, name):
+            raise refused(where, f"it has no attribute Task.{name}", "add it (eacorl.envs.task.Task)")
+    for name, count in _METHODS.items():
+        method = getattr(task, name, None)
+        if not callable(method):
+            raise refused(where, f"it has no method Task.{name}", "add it (eacorl.envs.task.Task)")
+        if positional_arity_ok(method, count) is False:
+            if name == "reset_state" and positional_arity_ok(method, 2):
+                warn_adapted(
+                    where,
+                    "Task.reset_state(generator, n)",
+                    "passes reset_state(generator, n, designs) (eacorl.envs.task.ResetDesigns)",
+                    "add the argument designs",
+                )
+                return _ResetWithoutDesigns(task)  # type: ignore[return-value]
+            arguments = "generator, n, designs" if name == "reset_state" else "frame"
+            raise refused(
+                where,
+                f"Task.{name} cannot be called as {name}({arguments})",
+                f"give it the arguments ({arguments}) (eacorl.envs.task.Task)",
+            )
+    return task

@@ -32,15 +32,16 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from eacorl.config.schema import EnvCfg
-from eacorl.envs.simulator import Simulator
+from eacorl.envs.simulator import Simulator, checked_simulator
 from eacorl.envs.starts import designs_lowest_z
-from eacorl.envs.task import Frame, ResetDesigns, Task
+from eacorl.envs.task import Frame, ResetDesigns, Task, checked_task
 
 
 class CodesignVecEnv(VecEnv):
     def __init__(self, sim: Simulator, task: Task, env_cfg: EnvCfg, seed: int = 0, cfg: Any = None) -> None:
-        self.sim = sim
-        self.task = task
+        # Both held to their protocols (an API 1 task adapted) before anything runs; cfg names the run's task.
+        self.sim = checked_simulator(sim)
+        self.task = checked_task(task, getattr(cfg, "task", None))
         self.robot = robot = sim.robot
         self.num_envs = n = sim.num_envs
         self.num_joints = j = len(robot.qpos_adr)

@@ -1,7 +1,7 @@
 """Optuna's multi-objective samplers through its ask-and-tell interface: NSGA-II ('optuna-nsga2') and
 multi-objective TPE, with one density per factor ('optuna-motpe', Optuna's default) or one joint density
 of all factors ('optuna-motpe-multivariate', TPESampler(multivariate=True): the better on the known front
-of docs/optimizers.md); the optional extra `eacorl[optuna]`.
+of docs/concepts/optimizers.md); the optional extra `eacorl[optuna]`.
 
 Each minimises M objectives at once (codesign.objectives: the fitness, then each selected cost), told as a
 matrix [N_pop, M]. As for 'optuna-tpe' (eacorl.evolution.optuna_tpe, whose search space and catalog parts
@@ -95,7 +95,8 @@ class MotpeOptimizer(OptunaMultiObjective):
 
 class MultivariateMotpeOptimizer(OptunaMultiObjective):
     def sampler(self, seed: int) -> optuna.samplers.BaseSampler:
-        # Optuna warns that multivariate TPE is experimental: said once in docs/optimizers.md, not per ask.
+        # Optuna warns that multivariate TPE is experimental: said once in docs/concepts/optimizers.md,
+        # not per ask.
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
             return optuna.samplers.TPESampler(seed=seed, multivariate=True)

@@ -19,12 +19,11 @@ from __future__ import annotations
 
 from typing import Any
 
+from eacorl.evolution.base import Optimizer
 from eacorl.utils.registry import Registry
 
 
 def _is_optimizer(target: Any) -> bool:
-    from eacorl.evolution.optimizer import Optimizer  # here: that module imports this one
-
     return isinstance(target, type) and issubclass(target, Optimizer)
 
 

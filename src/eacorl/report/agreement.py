@@ -13,12 +13,10 @@ import itertools
 import numpy as np
 from scipy import stats
 
-from eacorl.codesign.fitness.success_then_return import SuccessThenReturn
 from eacorl.design.design_space import DesignSpace
 from eacorl.report.stats import ALPHA, MethodSummary, holm, markdown_row, median_quartiles
+from eacorl.report.success import SUCCEEDS
 
-# A design succeeds at the success rate at which success-then-return counts it done.
-SUCCEEDS = SuccessThenReturn.THRESHOLD
 AT_BOUND = 0.02  # a factor within 2 % of its bounds' span of a bound is at that bound
 
 SPREAD_DEFINITION = (

@@ -11,49 +11,84 @@ from pathlib import Path
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.ticker import PercentFormatter
 
-from eacorl.report.runs import Run, Table, best_run, fitness_labels, method_color, method_label, method_shown
+from eacorl.report.runs import (
+    Run,
+    Table,
+    best_run,
+    fitness_labels,
+    method_color,
+    method_label,
+    method_shown,
+    readable_columns,
+)
 from eacorl.utils.atomic import atomic_save_figure
 
 
-def best_so_far(table: Table) -> tuple[np.ndarray, np.ndarray]:
-    """(designs evaluated by the end of each generation, lowest fitness among them), one entry per generation.
+def best_so_far(table: Table, column: str = "fitness") -> tuple[np.ndarray, np.ndarray]:
+    """(designs evaluated by the end of each generation, `column` of the lowest-fitness design among them),
+    one entry per generation: the best-so-far fitness J*, or another figure of J*'s design.
 
     A generation's designs are evaluated together, so the curve steps once per generation.
     """
     generation, fitness = table["generation"], table["fitness"]
     gens = np.unique(generation)
     evaluated = np.array([np.sum(generation <= g) for g in gens])
-    best = np.array([fitness[generation <= g].min() for g in gens])
-    return evaluated, best
+    # The first row of the lowest fitness so far, as J* keeps it.
+    best = [int(np.argmin(np.where(generation <= g, fitness, np.inf))) for g in gens]
+    return evaluated, table[column][best]
 
 
 def fitness_figure(groups: dict[str, list[Run]], path: Path) -> Path:
-    fig = Figure(figsize=(7.5, 4.6), layout="constrained")
-    ax = fig.subplots()
-    for method, runs in groups.items():
-        curves = [best_so_far(r.table) for r in runs if r.table]
-        if not curves:
-            continue
-        # Unfinished seeds are cut to the generations every seed has done, so the band is over all seeds.
-        n = min(len(c[0]) for c in curves)
-        x = curves[0][0][:n]
-        ys = np.array([c[1][:n] for c in curves])
-        # Median and quartiles, not mean and std: a fitness that ranks success first (success-then-return)
-        # puts seeds a million apart, and a mean between them is no seed's curve.
-        q1, median, q3 = np.percentile(ys, [25, 50, 75], axis=0)
-        label = f"{method_label(method)} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
-        ax.step(x, median, where="post", color=method_color(method), label=label, linewidth=2)
-        if len(curves) > 1:
-            ax.fill_between(x, q1, q3, step="post", color=method_color(method), alpha=0.2)
-    ax.set_title("Best fitness found vs designs evaluated (median, band Q1 to Q3 over seeds)")
-    ax.set_xlabel("designs evaluated (cumulative)")
-    labels = fitness_labels([r for runs in groups.values() for r in runs if r.table])
-    ax.set_ylabel(f"best-so-far fitness J*, lower is better\n({'; '.join(labels)})")
-    ax.grid(alpha=0.3)
-    ax.legend()
+    """Best-so-far J* over designs evaluated; where the runs' fitness has tiers (Fitness.readable), a
+    panel for each figure it ranks by, of J*'s design, in place of J* and the offset between the tiers."""
+    runs = [r for runs in groups.values() for r in runs if r.table]
+    columns = [c for c in readable_columns(runs) if all(c in r.table for r in runs)] or ["fitness"]
+    fig = Figure(figsize=(7.5 if len(columns) == 1 else 6.0 * len(columns), 4.6), layout="constrained")
+    axes = fig.subplots(1, len(columns), squeeze=False)[0]
+    for ax, column in zip(axes, columns, strict=True):
+        for k, (method, method_runs) in enumerate(groups.items()):
+            # Each later method's line thinner: one that runs on another's (two methods at 100 %, or the
+            # same runs seed for seed) leaves it visible.
+            width = 2.0 + 1.0 * (len(groups) - 1 - k)
+            _plot_best_so_far(ax, method, [r for r in method_runs if r.table], column, width)
+        ax.set_xlabel("designs evaluated (cumulative)")
+        ax.grid(alpha=0.3)
+        if column == "fitness":
+            labels = fitness_labels(runs)
+            ax.set_ylabel(f"best-so-far fitness J*, lower is better\n({'; '.join(labels)})")
+        else:
+            ax.set_ylabel(f"{column} of the best-so-far design (J*'s)")
+            if column == "success":
+                ax.set_ylim(-0.05, 1.05)
+                ax.yaxis.set_major_formatter(PercentFormatter(1.0))
+    axes[0].legend()
+    title = "Best fitness found vs designs evaluated (median, band Q1 to Q3 over seeds)"
+    if columns != ["fitness"]:
+        title = (
+            f"Best design found vs designs evaluated, by what its fitness ranks ({', '.join(columns)}): "
+            "median, band Q1 to Q3 over seeds"
+        )
+    fig.suptitle(title)
     atomic_save_figure(fig, path, dpi=120)
     return path
+
+
+def _plot_best_so_far(ax: Axes, method: str, runs: list[Run], column: str, width: float) -> None:
+    curves = [best_so_far(r.table, column) for r in runs]
+    if not curves:
+        return
+    # Unfinished seeds are cut to the generations every seed has done, so the band is over all seeds.
+    n = min(len(c[0]) for c in curves)
+    x = curves[0][0][:n]
+    ys = np.array([c[1][:n] for c in curves])
+    # Median and quartiles, not mean and std: a handful of seeds, and of a success rate, often at 0 or 1.
+    q1, median, q3 = np.percentile(ys, [25, 50, 75], axis=0)
+    label = f"{method_label(method)} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
+    ax.step(x, median, where="post", color=method_color(method), label=label, linewidth=width)
+    if len(curves) > 1:
+        ax.fill_between(x, q1, q3, step="post", color=method_color(method), alpha=0.2)
 
 
 def _smooth(values: np.ndarray, window: int) -> np.ndarray:

@@ -15,14 +15,11 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from eacorl.codesign.fitness.success_then_return import SuccessThenReturn
 from eacorl.design.hardware import hardware_values
 from eacorl.evolution.pareto import non_dominated
 from eacorl.report.runs import Run, method_color, method_label
+from eacorl.report.success import SUCCEEDS
 from eacorl.utils.atomic import atomic_save_figure
-
-# A design succeeds at the success rate at which success-then-return counts it done.
-SUCCEEDS = SuccessThenReturn.THRESHOLD
 
 
 def front_order(run: Run) -> np.ndarray:
@@ -108,16 +105,19 @@ def front_table(run: Run, order: np.ndarray) -> str:
     table, space = run.table, run.space
     costs = list(run.cfg.codesign.objectives[1:])
     items = hardware_values(space, space.original())
-    header = ["#", "generation", "fitness", "return", "success", *costs]
+    # J where it reads; a fitness of tiers is read by the return and success beside it (Fitness.readable).
+    fitness = ["fitness"] if "fitness" in run.readable else []
+    header = ["#", "generation", *fitness, "return", "success", *costs]
     header += [f"{v.actuator} ({v.unit})" for v in items]
     lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
-    original = ["original", "", "", "", ""]
+    original = ["original", "", *([""] * len(fitness)), "", ""]
     original += [f"{space.cost_values(space.original())[c][0]:g}" for c in costs]
     original += [v.format(v.original) for v in items]
     lines.append("| " + " | ".join(original) + " |")
     for number, k in enumerate(order, start=1):
         design = np.array([table[name][k] for name in space.names])
-        cells = [str(number), f"{int(table['generation'][k])}", f"{table['fitness'][k]:.3f}"]
+        cells = [str(number), f"{int(table['generation'][k])}"]
+        cells += [f"{table['fitness'][k]:.3f}"] * len(fitness)
         cells += [f"{table['return'][k]:.1f}", f"{table['success'][k]:.0%}"]
         cells += [f"{table[f'cost_{c}'][k]:g}" for c in costs]
         cells += [v.format(v.designed) for v in hardware_values(space, design)]

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import csv
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from eacorl.codesign.fitness import fitness_named
+from eacorl.codesign.fitness import Fitness, fitness_named
 from eacorl.codesign.methods import Method, method_named, method_names
 from eacorl.codesign.run_store import RunStore
 from eacorl.codesign.state import FORMER_FITNESS
@@ -81,11 +82,30 @@ class Run:
     @property
     def fitness_label(self) -> str:
         """The fitness's own label; a definition whose package is not installed here shows as recorded."""
+        fitness = self._fitness()
+        return self.fitness_definition if fitness is None else fitness.label or fitness.name
+
+    @property
+    def readable(self) -> tuple[str, ...]:
+        """The columns of generations.csv a reader reads in place of J (Fitness.readable); J itself for a
+        definition whose package is not installed here."""
+        fitness = self._fitness()
+        return ("fitness",) if fitness is None else fitness.readable
+
+    def _fitness(self) -> Fitness | None:
         try:
-            fitness = fitness_named(self.cfg)
+            return fitness_named(self.cfg)
         except ConfigError:
-            return self.fitness_definition
-        return fitness.label or fitness.name
+            return None
+
+    def best_value(self, column: str) -> float:
+        """A column of generations.csv at J*'s design (its first row of the lowest fitness, best.json's);
+        NaN before any generation or where the table has no such column."""
+        if column == "fitness":
+            return self.best_fitness
+        if not self.table or column not in self.table:
+            return float("nan")
+        return float(self.table[column][int(np.argmin(self.table["fitness"]))])
 
     def best_design(self) -> np.ndarray | None:
         return None if self.best is None else self.space.from_dict(self.best["design"])
@@ -93,6 +113,22 @@ class Run:
     def sweeps(self) -> list[FitnessGrid]:
         folder = self.folder / "sweeps"
         return [FitnessGrid.load(p) for p in sorted(folder.glob("*__*.npz"))] if folder.is_dir() else []
+
+    def nodes(self) -> list[str]:
+        """The Ray nodes that worked on the run, in the order they started on it, each once, as 'IP (the
+        first 8 characters of Ray's node id)', read from nodes.csv (eacorl.compare.jobs); none for a run
+        that ran outside Ray."""
+        path = RunStore(self.folder).nodes_path
+        if not path.exists():
+            return []
+        try:
+            with path.open(newline="") as f:
+                rows = list(csv.DictReader(f))
+            return list(dict.fromkeys(f"{row['node_ip']} ({row['ray_node_id'][:8]})" for row in rows))
+        except (OSError, UnicodeDecodeError, csv.Error, KeyError, TypeError) as err:
+            raise ConfigError(
+                f"report: '{path}' is no table of nodes (node_ip, ray_node_id): {err!r}"
+            ) from None
 
 
 def find_runs(root: Path) -> list[Run]:
@@ -110,9 +146,20 @@ def load_run(folder: Path) -> Run:
     store = RunStore(folder)
     cfg = load_run_config(store.config_path)
     space = design_map_of(cfg).space
-    best = json.loads(store.best_path.read_text()) if store.best_path.exists() else None
-    table = with_fitness_definition(read_table(store.table_path))
-    return Run(folder, cfg, space, table, read_table(store.curve_path), best)
+    best = _view(store.best_path, lambda p: json.loads(p.read_text()) if p.exists() else None)
+    table = with_fitness_definition(_view(store.table_path, read_table))
+    return Run(folder, cfg, space, table, _view(store.curve_path, read_table), best)
+
+
+def _view(path: Path, read: Callable[[Path], Any]) -> Any:
+    """A view of a run folder read back, or a ConfigError naming it when damaged (resume rewrites it)."""
+    try:
+        return read(path)
+    except (OSError, UnicodeDecodeError, ValueError, csv.Error) as err:
+        raise ConfigError(
+            f"report: '{path}' cannot be read ({' '.join(str(err).split())}); `eacorl resume "
+            f"{path.parent}` writes it again from the run's newest checkpoint"
+        ) from None
 
 
 def read_table(path: Path) -> Table:
@@ -123,6 +170,9 @@ def read_table(path: Path) -> Table:
         rows = list(csv.DictReader(f))
     if not rows:
         return {}
+    for k, row in enumerate(rows):
+        if None in row or None in row.values():  # a row longer or shorter than the header
+            raise ValueError(f"row {k + 1} does not have the header's columns")
     table: Table = {}
     for name in rows[0]:
         values = [row[name] for row in rows]
@@ -161,6 +211,16 @@ def by_method(runs: list[Run]) -> dict[str, list[Run]]:
 def fitness_labels(runs: list[Run]) -> list[str]:
     """The labels of the fitness definitions that ranked the runs' designs, each once, in the runs' order."""
     return list(dict.fromkeys(r.fitness_label for r in runs))
+
+
+def readable_columns(runs: list[Run]) -> tuple[str, ...]:
+    """The columns the runs' fitness definitions are read by (Run.readable), each once, in the runs' order."""
+    return tuple(dict.fromkeys(c for r in runs for c in r.readable))
+
+
+def column_name(column: str) -> str:
+    """A readable column as tables and axes name it: the fitness as J, the others by their own names."""
+    return "J" if column == "fitness" else column
 
 
 def best_run(runs: list[Run]) -> Run | None:

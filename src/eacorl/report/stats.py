@@ -1,27 +1,32 @@
 """The final figures of each method over its seeds, and the tests between methods.
 
-Per method: the median and quartiles of J* over seeds (and of the specialist's fitness, where `eacorl verify`
-left one), and the distance of the best designs to the task's known optimum where it has an oracle. Per pair
+Per method: the median and quartiles over seeds of J*, or of the figures its fitness is read by where J has
+tiers (Fitness.readable: success-then-return's success and return), the specialists of its best designs
+where `eacorl verify` trained some (each distinct design once: their J, their success rate with a Wilson
+interval), and the distance of the best designs to the task's known optimum where it has an oracle. Per pair
 of methods: a two-sided Mann-Whitney U test of J*, Holm-corrected for the pairs tested, the Vargha-Delaney A
 with a bootstrap interval, and for a pair that is not significant, the seeds per method at which the measured
-effect would be. Rank-based throughout: a handful of seeds says nothing about normality. Every resampling is
-seeded, so that the same run folders give the same report. The report says what each figure is in the
-*_DEFINITION(S) strings.
+effect would be; the specialists' J and success are tested per design, in families of their own.
+Rank-based throughout: a handful of seeds says nothing about normality. Every resampling is seeded, so that
+the same run folders give the same report. The report says what each figure is in the *_DEFINITION(S)
+strings.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import stats
 
 from eacorl.config import resolve_task
 from eacorl.design.design_space import DesignSpace
-from eacorl.report.runs import Run, method_label, read_table
+from eacorl.report.runs import Run, column_name, method_label, read_table, readable_columns
+from eacorl.report.success import CONFIDENCE, SUCCEEDS, fisher_floor, success_rate, wilson_interval
 from eacorl.report.verify import summary_path
 
 MIN_SEEDS = 3  # below this per method, no rank test can separate two methods at any usual level
@@ -39,13 +44,21 @@ SPREAD_DEFINITION = (
     "are over a method's seeds (linear interpolation between order statistics); the interquartile range is "
     "Q3 − Q1."
 )
+READABLE_DEFINITION = (
+    "Where a fitness ranks by tiers (success-then-return: every design that does the task above every one "
+    "that does not, then by return), its J adds an offset between the tiers that no one reads; the tables "
+    "then give the figures it ranks by, each seed's best design's success and return, and the tests stay on "
+    "J, whose ranks are those figures' order."
+)
 SPECIALIST_DEFINITION = (
-    "A seed's specialist's J is the median over specialist seeds of the fitness of a fresh policy trained "
-    "for its best design alone (`eacorl verify RUN`, its verify/verify.csv)."
+    "A specialist is a fresh policy trained for a seed's best design alone (`eacorl verify RUN`, its "
+    "verify/verify.csv). Each distinct design counts once, however many of a method's seeds found it (the "
+    "original design of all of `fixed`'s seeds is one design): designs verified is their number; the "
+    "specialists' J (or return) is the median over designs of each design's median over its specialists."
 )
 SPECIALIST_TEST_DEFINITION = (
-    "The pairs of the specialist's J are tested as those of J*, over the seeds whose best design was "
-    "verified, with Holm's correction over their own m pairs: a second family of tests."
+    "The pairs of the specialists' J are tested as those of J*, one value per verified design (its "
+    "specialists' median), with Holm's correction over their own m pairs: a second family of tests."
 )
 TEST_DEFINITIONS = (
     f"Every pair of methods with at least {MIN_SEEDS} seeds each and finite J* is tested: a two-sided "
@@ -73,6 +86,35 @@ OPTIMUM_DEFINITIONS = (
 )
 
 
+@dataclass(frozen=True)
+class DesignSpecialists:
+    """The specialists of one verified best design of a method, however many of its seeds found it."""
+
+    design: str  # verify.csv's label of the design
+    seeds: tuple[int, ...]  # the method's seeds whose best design it is
+    fitness: np.ndarray  # each specialist's J
+    returns: np.ndarray  # each specialist's mean return
+    success: np.ndarray  # each specialist's success rate (NaN: the task reports none)
+
+    @property
+    def specialists(self) -> int:
+        return len(self.fitness)
+
+    @property
+    def succeeding(self) -> int:
+        """Specialists that do the task: a success rate of at least SUCCEEDS."""
+        return int(np.sum(self.success >= SUCCEEDS))
+
+    @property
+    def reports_success(self) -> bool:
+        return bool(self.specialists) and bool(np.isfinite(self.success).all())
+
+    def values(self, column: str) -> np.ndarray:
+        """Each specialist's figure of a readable column (NaN for one verify.csv does not keep)."""
+        known = {"fitness": self.fitness, "return": self.returns, "success": self.success}
+        return known.get(column, np.full(self.specialists, math.nan))
+
+
 @dataclass
 class MethodSummary:
     method: str
@@ -82,11 +124,37 @@ class MethodSummary:
     best_success: np.ndarray  # `success` of each seed's best design (NaN: the task has none)
     final_success: np.ndarray  # mean `success` of each seed's final generation
     best_design: np.ndarray | None = None  # [seeds, G] factors of each seed's best design
-    specialist_fitness: np.ndarray | None = None  # each seed's specialist J (NaN: not verified)
+    # Each distinct verified best design's specialists, in the order of the seeds that found them.
+    specialists: list[DesignSpecialists] = field(default_factory=list)
+    readable: tuple[str, ...] = ("fitness",)  # the columns its J is read by (Fitness.readable)
+    best_values: dict[str, np.ndarray] = field(default_factory=dict)  # each readable column's, per seed
 
     @property
     def label(self) -> str:
         return method_label(self.method)
+
+    def best(self, column: str) -> np.ndarray:
+        """Each seed's best design's figure of a readable column."""
+        known = {"fitness": self.best_fitness, "return": self.best_return, "success": self.best_success}
+        return known[column] if column in known else self.best_values[column]
+
+    def specialist_medians(self, column: str) -> np.ndarray:
+        """Each verified design's median over its specialists of a readable column."""
+        return np.array([np.median(d.values(column)) for d in self.specialists])
+
+    def specialist_figures(self, column: str) -> np.ndarray:
+        """Each verified design's figure of a readable column: the share of its specialists that succeed
+        for `success`, its specialists' median of any other."""
+        if column == "success":
+            return np.array([d.succeeding / d.specialists for d in self.specialists if d.reports_success])
+        return self.specialist_medians(column)
+
+    def specialist_success(self) -> tuple[int, int] | None:
+        """(succeeding, specialists) over the distinct verified designs; None where none reports success."""
+        counted = [d for d in self.specialists if d.reports_success]
+        if not counted:
+            return None
+        return sum(d.succeeding for d in counted), sum(d.specialists for d in counted)
 
 
 @dataclass(frozen=True)
@@ -122,17 +190,26 @@ class PairTest:
 
 def summarise(method: str, runs: list[Run]) -> MethodSummary:
     done = [r for r in runs if r.table]
-    best, best_return, best_success, final_success, designs, specialist = [], [], [], [], [], []
+    readable = readable_columns(done)
+    best, best_return, best_success, final_success, designs = [], [], [], [], []
+    values: dict[str, list[float]] = {c: [] for c in readable}
+    verified: dict[str, DesignSpecialists] = {}
     for run in done:
         fitness, success, generation = run.table["fitness"], run.table["success"], run.table["generation"]
         k = int(np.argmin(fitness))
         best.append(float(fitness[k]))
         best_return.append(float(run.table["return"][k]))
         best_success.append(float(success[k]))
+        for column in readable:
+            values[column].append(float(run.table[column][k]) if column in run.table else math.nan)
         last = generation == generation.max()
         final_success.append(float(np.mean(success[last])))
         designs.append([float(run.table[name][k]) for name in run.space.names])
-        specialist.append(specialist_fitness(run))
+        found = best_design_specialists(run)
+        if found is not None:
+            seen = verified.get(found.design)
+            seeds = (*seen.seeds, run.seed) if seen is not None else found.seeds
+            verified[found.design] = dataclasses.replace(seen or found, seeds=seeds)
     return MethodSummary(
         method,
         len(done),
@@ -141,18 +218,28 @@ def summarise(method: str, runs: list[Run]) -> MethodSummary:
         np.array(best_success),
         np.array(final_success),
         np.array(designs),
-        np.array(specialist),
+        list(verified.values()),
+        readable,
+        {c: np.array(v) for c, v in values.items()},
     )
 
 
-def specialist_fitness(run: Run) -> float:
-    """The median over specialist seeds of the fitness of the specialists `eacorl verify` trained for the
-    run's best design (verify.csv's rows of role 'best'); NaN where there are none."""
+def best_design_specialists(run: Run) -> DesignSpecialists | None:
+    """The specialists `eacorl verify` trained for the run's best design (verify.csv's rows of role
+    'best'); None where there are none."""
     table = read_table(summary_path(run.folder))
     if not table:
-        return math.nan
+        return None
     best = np.array(["best" in role.split(", ") for role in table["role"]])
-    return float(np.median(table["fitness"][best])) if best.any() else math.nan
+    if not best.any():
+        return None
+    return DesignSpecialists(
+        str(table["design"][best][0]),
+        (run.seed,),
+        table["fitness"][best],
+        table["return"][best],
+        table["success"][best],
+    )
 
 
 def mean_std(values: np.ndarray, digits: int = 3) -> str:
@@ -234,9 +321,8 @@ def best_fitness(summary: MethodSummary) -> np.ndarray:
 
 
 def verified_specialist_fitness(summary: MethodSummary) -> np.ndarray:
-    """Each verified seed's specialist's J (the seeds whose best design has no specialist left out)."""
-    values = summary.specialist_fitness
-    return np.array([]) if values is None else values[~np.isnan(values)]
+    """Each verified design's specialists' median J, a design once however many seeds found it."""
+    return summary.specialist_medians("fitness")
 
 
 def pair_tests(
@@ -303,27 +389,38 @@ def known_optimum(runs: list[Run]) -> KnownOptimum | None:
 def statistics_section(
     summaries: list[MethodSummary], space: DesignSpace, optimum: KnownOptimum | None
 ) -> list[str]:
-    """The report's statistics: the per-method table, the pairs' table, and what each figure is."""
-    specialist = any(
-        s.specialist_fitness is not None and np.isfinite(s.specialist_fitness).any() for s in summaries
-    )
-    header = ["method", "seeds", "J* median [Q1, Q3]"]
-    header += ["specialist's J median [Q1, Q3]"] if specialist else []
+    """The report's statistics: the per-method table, the pairs' tables, and what each figure is."""
+    readable = tuple(dict.fromkeys(c for s in summaries for c in s.readable))
+    verified = any(s.specialists for s in summaries)
+    rated = any(s.specialist_success() is not None for s in summaries)
+    header = ["method", "seeds", *(f"{best_name(c)} median [Q1, Q3]" for c in readable)]
+    specialist_columns = [c for c in readable if c != "success"] if verified else []
+    if verified:
+        header += [
+            "designs verified",
+            *(f"specialists' {column_name(c)} median [Q1, Q3]" for c in specialist_columns),
+        ]
+        header += [f"specialists succeeding [Wilson {CONFIDENCE * 100:.0f} % CI]"] if rated else []
     if optimum is not None:
         header += ["distance to optimum (median)"]
         header += ["J* − J_opt (median)"] if optimum.fitness is not None else []
     lines = [markdown_row(header), markdown_row(["---"] * len(header))]
     for s in summaries:
-        cells = [s.label, str(s.seeds), median_quartiles(s.best_fitness)]
-        if specialist:
-            assert s.specialist_fitness is not None  # summarise fills it
-            cells.append(median_quartiles(s.specialist_fitness))
+        cells = [s.label, str(s.seeds)]
+        cells += [median_quartiles(s.best(c), digits(c)) for c in readable]
+        if verified:
+            cells.append(str(len(s.specialists)))
+            cells += [median_quartiles(s.specialist_medians(c)) for c in specialist_columns]
+        if rated:
+            counted = s.specialist_success()
+            cells.append("n/a" if counted is None else success_rate(*counted))
         if optimum is not None:
             cells.append(_median(distances_to_optimum(s, space, optimum)))
             if optimum.fitness is not None:
                 cells.append(_median(s.best_fitness - optimum.fitness))
         lines.append(markdown_row(cells))
-    definitions = [SPREAD_DEFINITION, *([SPECIALIST_DEFINITION] if specialist else [])]
+    definitions = [SPREAD_DEFINITION, *([READABLE_DEFINITION] if "fitness" not in readable else [])]
+    definitions += [SPECIALIST_DEFINITION] if verified else []
     if optimum is not None:
         where = ", ".join(f"{n} = {v:.3f}" for n, v in space.as_dict(optimum.design).items())
         known = f"; J_opt = {optimum.fitness:.3f}" if optimum.fitness is not None else ""
@@ -331,61 +428,132 @@ def statistics_section(
         definitions.append(OPTIMUM_DEFINITIONS)
     tests = pair_tests(summaries)
     if tests:
-        lines += _pairs_table(tests, "J*")
+        lines += _pairs_table(tests, "J*", "seed")
         definitions.append(TEST_DEFINITIONS)
-    if specialist:
-        verified = pair_tests(summaries, verified_specialist_fitness)
-        if any(t.tested for t in verified):
-            lines += _pairs_table(verified, "the specialist's J")
-            lines += _one_design_caveats(summaries)
+    if verified:
+        specialist_tests = pair_tests(summaries, verified_specialist_fitness)
+        if specialist_tests:
+            lines += _pairs_table(
+                specialist_tests, "the specialists' J, one value per verified design", "design"
+            )
             definitions.append(SPECIALIST_TEST_DEFINITION)
+    if rated:
+        lines += specialist_success_section(summaries)
+        definitions.append(specialist_success_definition(summaries))
     return [*lines, "", "Definitions. " + " ".join(definitions), ""]
 
 
-def _one_design_caveats(summaries: list[MethodSummary]) -> list[str]:
-    """A line per method whose verified seeds all have one and the same best design (the original design's
-    `fixed`): their specialists are the same runs (same design, same specialist seeds), so the method's
-    specialist's J is one value repeated, and a test against it takes that one value for every seed."""
-    lines = []
+def best_name(column: str) -> str:
+    """A readable column as a table of best designs names it: J* itself, or the figure of J*'s design."""
+    return "J*" if column == "fitness" else f"{column} of best design"
+
+
+@dataclass(frozen=True)
+class SuccessTest:
+    a: MethodSummary
+    b: MethodSummary
+    counts: tuple[tuple[int, int], tuple[int, int]]  # (succeeding, specialists) of a and of b
+    p: float  # Fisher's exact test, two-sided
+    p_holm: float
+
+
+def specialist_success_tests(summaries: list[MethodSummary]) -> list[SuccessTest]:
+    """Every pair of methods whose verified designs' specialists report success: Fisher's exact test of
+    their succeeding and failing specialists, each distinct design's once, Holm-corrected over the pairs."""
+    rated = [(s, counted) for s in summaries if (counted := s.specialist_success()) is not None]
+    pairs = list(itertools.combinations(rated, 2))
+    p = np.array(
+        [stats.fisher_exact([[ka, na - ka], [kb, nb - kb]]).pvalue for (_, (ka, na)), (_, (kb, nb)) in pairs]
+    )
+    return [
+        SuccessTest(a, b, (ca, cb), float(p_pair), float(p_holm))
+        for ((a, ca), (b, cb)), p_pair, p_holm in zip(pairs, p, holm(p), strict=True)
+    ]
+
+
+def specialist_success_section(summaries: list[MethodSummary]) -> list[str]:
+    """Each method's verified designs with their specialists' success, and every pair's test of it."""
+    readable = [c for c in dict.fromkeys(c for s in summaries for c in s.readable) if c != "success"]
+    header = ["method", "design", "seeds", f"specialists succeeding [Wilson {CONFIDENCE * 100:.0f} % CI]"]
+    header += [f"specialists' {column_name(c)} (median)" for c in readable]
+    lines = ["", "The specialists of each verified design:", "", markdown_row(header)]
+    lines.append(markdown_row(["---"] * len(header)))
     for s in summaries:
-        if s.best_design is None or s.specialist_fitness is None:
-            continue
-        verified = ~np.isnan(s.specialist_fitness)
-        designs = s.best_design[verified]
-        if len(designs) >= 2 and np.all(designs == designs[0]):
-            lines.append(
-                f"{s.label}: its {len(designs)} verified seeds share one best design, so their specialists "
-                f"are the same runs and its specialist's J is one value repeated; a pair's test against it "
-                f"counts that value {len(designs)} times, so its p is smaller than one design's specialists "
-                "warrant."
-            )
-    return ["", *lines] if lines else []
+        for d in s.specialists:
+            rate = success_rate(d.succeeding, d.specialists) if d.reports_success else "n/a"
+            seeds = ", ".join(map(str, d.seeds))
+            medians = [f"{np.median(d.values(c)):.3f}" for c in readable]
+            lines.append(markdown_row([s.label, d.design, seeds, rate, *medians]))
+    tests = specialist_success_tests(summaries)
+    if tests:
+        header = ["pair", "succeeding", "Fisher's p", "Holm's p", "verdict"]
+        lines += [
+            "",
+            f"Every pair of methods, the specialists' success (each verified design once); Holm's correction "
+            f"over the m = {len(tests)} pair{'s' * (len(tests) != 1)} tested:",
+            "",
+            markdown_row(header),
+            markdown_row(["---"] * len(header)),
+        ]
+        for t in tests:
+            (ka, na), (kb, nb) = t.counts
+            verdict = "no significant difference"
+            if t.p_holm < ALPHA:
+                verdict = f"{t.a.label if ka / na > kb / nb else t.b.label}'s specialists succeed more often"
+            elif t.p >= ALPHA and fisher_floor(na, nb) >= ALPHA:
+                verdict = f"too few specialists to decide (smallest possible p {fisher_floor(na, nb):.3g})"
+            pair = f"{t.a.label} vs {t.b.label}"
+            counts = f"{ka}/{na} vs {kb}/{nb}"
+            lines.append(markdown_row([pair, counts, f"{t.p:.3g}", f"{t.p_holm:.3g}", verdict]))
+    return lines
 
 
-def _pairs_table(tests: list[PairTest], figure: str) -> list[str]:
+def specialist_success_definition(summaries: list[MethodSummary]) -> str:
+    """What the specialists' success is, and what their number can resolve."""
+    counts = sorted({d.specialists for s in summaries for d in s.specialists if d.reports_success})
+    n = counts[0]
+    all_low, _ = wilson_interval(n, n)
+    _, none_high = wilson_interval(0, n)
+    per = f"{n}" if len(counts) == 1 else f"{counts[0]} to {counts[-1]}"
+    return (
+        f"A specialist succeeds when its success rate is at least {SUCCEEDS}; a design's specialists "
+        f"succeeding are k of its n, with the Wilson score interval ({CONFIDENCE * 100:.0f} %, "
+        "scipy.stats.binomtest); a method's are summed over its distinct verified designs. Fisher's exact "
+        "test (two-sided) of every pair of methods' succeeding and failing specialists, each design's once "
+        f"(not once a seed that found it), its p adjusted over the pairs by Holm's method; significant: "
+        f"Holm's p < {ALPHA}. How to read it: here a design has {per} specialists. With {n}, all of them "
+        f"succeeding reads [{all_low:.2f}, 1.00] and none [0.00, {none_high:.2f}]: one design's rate is "
+        f"known to within those bounds, no closer; two single designs of {n} specialists each differ "
+        f"significantly only when one's all succeed and the other's all fail (Fisher's p "
+        f"{fisher_floor(n, n):.3g}, the smallest there is)"
+        + (", so one design against another never decides." if fisher_floor(n, n) >= ALPHA else ".")
+    )
+
+
+def _pairs_table(tests: list[PairTest], figure: str, unit: str) -> list[str]:
     tested = sum(t.tested for t in tests)
-    power = f"seeds for {POWER * 100:.0f} % power"
+    power = f"{unit}s for {POWER * 100:.0f} % power"
     return [
         "",
         f"Every pair of methods, {figure} (lower is better); Holm's correction over the m = {tested} "
         f"pair{'s' * (tested != 1)} tested:",
         "",
-        markdown_row(["pair", "seeds", "U", "p", "Holm's p", "A [95 % CI]", "verdict", power]),
+        markdown_row(["pair", f"{unit}s", "U", "p", "Holm's p", "A [95 % CI]", "verdict", power]),
         markdown_row(["---"] * 8),
-        *(_pair_row(t) for t in tests),
+        *(_pair_row(t, unit) for t in tests),
     ]
 
 
-def _pair_row(t: PairTest) -> str:
+def _pair_row(t: PairTest, unit: str) -> str:
     pair = f"{t.a.label} vs {t.b.label}"
     seeds = f"{t.n[0]}, {t.n[1]}"
     if not t.tested:
         few = [(s, n) for s, n in zip((t.a, t.b), t.n, strict=True) if n < MIN_SEEDS]
         untested = (
-            f"not tested: {few[0][0].label} has {few[0][1]} seed{'s' * (few[0][1] != 1)} (a test needs "
+            f"not tested: {few[0][0].label} has {few[0][1]} {unit}{'s' * (few[0][1] != 1)} (a test needs "
             f"{MIN_SEEDS})"
             if few
-            else "not tested: a J* is not finite"
+            else "not tested: a value is not finite"
         )
         return markdown_row([pair, seeds, "", "", "", "", untested, ""])
     floor = smallest_p(*t.n)
@@ -395,7 +563,7 @@ def _pair_row(t: PairTest) -> str:
     else:
         verdict = "no significant difference"
         if floor >= ALPHA:
-            verdict = f"too few seeds to decide (smallest possible p {floor:.3g})"
+            verdict = f"too few {unit}s to decide (smallest possible p {floor:.3g})"
         power = str(t.seeds_for_power) if t.seeds_for_power is not None else f"> {POWER_SEEDS[-1]}"
     effect = f"{t.effect:.2f} [{t.effect_ci[0]:.2f}, {t.effect_ci[1]:.2f}]"
     return markdown_row([pair, seeds, f"{t.u:.1f}", f"{t.p:.3g}", f"{t.p_holm:.3g}", effect, verdict, power])
@@ -428,8 +596,7 @@ def compare_methods(a: MethodSummary | None, b: MethodSummary | None) -> str:
     )
     if min(len(x), len(y)) < MIN_SEEDS:
         return head + (
-            f"too few seeds to decide (need at least {MIN_SEEDS} per method); "
-            f"medians {np.median(x):.3f} and {np.median(y):.3f}."
+            f"too few seeds to decide (need at least {MIN_SEEDS} per method); {readable_medians(a, b)}."
         )
     result = stats.mannwhitneyu(x, y, alternative="two-sided")
     p = float(result.pvalue)
@@ -443,8 +610,25 @@ def compare_methods(a: MethodSummary | None, b: MethodSummary | None) -> str:
         verdict = f"too few seeds to decide: with these n the smallest possible p is {floor:.3g}"
     else:
         verdict = "no significant difference at the 5 % level"
-    medians = f"medians {np.median(x):.3f}, {np.median(y):.3f}"
     return head + (
-        f"U = {result.statistic:.1f}, p = {p:.3g}: {verdict} ({medians}); this pair's p alone, uncorrected "
-        "(Statistics: every pair, Holm-corrected)."
+        f"U = {result.statistic:.1f}, p = {p:.3g}: {verdict} ({readable_medians(a, b)}); this pair's p "
+        "alone, uncorrected (Statistics: every pair, Holm-corrected)."
     )
+
+
+def readable_medians(*summaries: MethodSummary) -> str:
+    """The medians over seeds of what each method's J is read by: 'EA-CoRL, median 1.200' of J*, or,
+    for a fitness of tiers, 'EA-CoRL, its best designs' median success 1.00, return 233.265'."""
+    texts = []
+    for s in summaries:
+        if s.readable == ("fitness",):
+            texts.append(f"{s.label}, median {np.median(s.best_fitness):.3f}")
+            continue
+        parts = ", ".join(f"{column_name(c)} {np.median(s.best(c)):.{digits(c)}f}" for c in s.readable)
+        texts.append(f"{s.label}, its best designs' median {parts}")
+    return "; ".join(texts)
+
+
+def digits(column: str) -> int:
+    """Decimals a readable column is shown to: a success rate to 2, any other figure to 3."""
+    return 2 if column == "success" else 3

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from eacorl.config.schema import RunCfg
 from eacorl.report.runs import Run, Table, best_run, by_method, method_label, read_table
+from eacorl.report.success import CONFIDENCE, SUCCEEDS, success_rate, wilson_interval
 
 VERIFY_DIR = "verify"
 EVALUATION_SEED = "seed·100003 + 1"  # the loop's seed of generation 1, in words (eacorl.codesign.loop)
@@ -28,29 +28,52 @@ def summary_path(run: Path) -> Path:
     return verify_dir(run) / "verify.csv"
 
 
-def summary_table(table: Table, cfg: RunCfg) -> list[str]:
-    """Markdown lines of a verify.csv: one row per design, best specialist median first."""
+def summary_table(table: Table, run: Run) -> list[str]:
+    """Markdown lines of a run's verify.csv: one row per design, best specialist median first. Its figures
+    are those the run's fitness is read by (Fitness.readable: J, or success and return where J has tiers),
+    and each design's specialists succeeding with their Wilson interval, where the task reports success."""
+    cfg = run.cfg
+    readable = run.readable
+    codesign = [*readable, *(["success"] if "success" not in readable else [])]
+    medians = [c for c in readable if c != "success"]
     seeds = sorted({int(s) for s in table["seed"]})
     entries = []
     for design in dict.fromkeys(table["design"]):
         rows = table["design"] == design
-        fitness = dict(zip(table["seed"][rows].astype(int), table["fitness"][rows], strict=True))
         first = int(np.flatnonzero(rows)[0])
-        entries.append((float(np.median(table["fitness"][rows])), design, first, fitness, rows))
+        entries.append((float(np.median(table["fitness"][rows])), design, first, rows))
     entries.sort(key=lambda e: e[0])
-    lines = [
-        "| design | role | co-design fitness | co-design success | "
-        + " | ".join(f"specialist seed {s}" for s in seeds)
-        + " | specialist median | specialist success (median) |",
-        "| --- | --- | --- | --- | " + "--- | " * len(seeds) + "--- | --- |",
+    parts = "" if readable == ("fitness",) else f" ({', '.join(readable)})"
+    header = [
+        "design",
+        "role",
+        *(f"co-design {c}" for c in codesign),
+        *(f"specialist seed {s}{parts}" for s in seeds),
+        *(f"specialist median{'' if c == 'fitness' else ' ' + c}" for c in medians),
+        f"specialists succeeding [Wilson {CONFIDENCE * 100:.0f} % CI]",
     ]
-    for median, design, first, fitness, rows in entries:
-        per_seed = " | ".join(_fitness(fitness.get(s, math.nan)) for s in seeds)
-        lines.append(
-            f"| {design} | {table['role'][first]} | {_fitness(table['codesign_fitness'][first])} | "
-            f"{_success(table['codesign_success'][first])} | {per_seed} | {_fitness(median)} | "
-            f"{_success(float(np.median(table['success'][rows])))} |"
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    for _, design, first, rows in entries:
+        by_seed = {int(s): k for s, k in zip(table["seed"][rows], np.flatnonzero(rows), strict=True)}
+        per_seed = [
+            ", ".join(_figure(c, table[c][by_seed[s]]) for c in readable) if s in by_seed else "—"
+            for s in seeds
+        ]
+        success = table["success"][rows]
+        rate = (
+            success_rate(int(np.sum(success >= SUCCEEDS)), len(success))
+            if np.isfinite(success).all()
+            else "n/a"
         )
+        cells = [
+            design,
+            table["role"][first],
+            *(_figure(c, _codesign_value(run, table, first, c)) for c in codesign),
+            *per_seed,
+            *(_figure(c, float(np.median(table[c][rows]))) for c in medians),
+            rate,
+        ]
+        lines.append("| " + " | ".join(str(c) for c in cells) + " |")
     iterations = int(table["iterations"][0])
     population = cfg.evolution.population_size
     lines += [
@@ -62,10 +85,29 @@ def summary_table(table: Table, cfg: RunCfg) -> list[str]:
         f"the mean of {population} evaluations of {cfg.env.num_envs // population} episodes each, its "
         "success theirs. "
         f"Specialist seeds {', '.join(map(str, seeds))}; each evaluates with seed {EVALUATION_SEED}. "
-        "Co-design fitness: the lowest the run recorded for that exact design (J* for its best design), "
-        "— where it never evaluated it.",
+        "Co-design figures: those of the lowest fitness the run recorded for that exact design (J* for its "
+        "best design), — where it never evaluated it. "
+        f"A specialist succeeds at a success rate of at least {SUCCEEDS}; the interval is Wilson's "
+        f"({CONFIDENCE * 100:.0f} %): with {len(seeds)} specialists, all succeeding reads "
+        f"[{wilson_interval(len(seeds), len(seeds))[0]:.2f}, 1.00].",
     ]
     return lines
+
+
+def _codesign_value(run: Run, table: Table, row: int, column: str) -> float:
+    """A figure of the co-design's own evaluation of a verified design: verify.csv keeps its fitness and
+    success; any other is that of the run's generations.csv row of that fitness (NaN: never evaluated)."""
+    if column in ("fitness", "success"):
+        return float(table[f"codesign_{column}"][row])
+    fitness = table["codesign_fitness"][row]
+    same = np.flatnonzero(run.table["fitness"] == fitness) if run.table and column in run.table else []
+    return float(run.table[column][same[0]]) if len(same) else math.nan
+
+
+def _figure(column: str, value: float) -> str:
+    if column == "success":
+        return _success(value)
+    return _fitness(value)
 
 
 def verify_section(runs: list[Run], missing: list[str]) -> list[str]:
@@ -76,7 +118,7 @@ def verify_section(runs: list[Run], missing: list[str]) -> list[str]:
         if path.exists():
             table = read_table(path)
             lines += [f"{method_label(run.method)} seed {run.seed} (`{run.folder}`):", ""]
-            lines += [*summary_table(table, run.cfg), ""] if table else ["No specialist has finished.", ""]
+            lines += [*summary_table(table, run), ""] if table else ["No specialist has finished.", ""]
     for method, group in by_method(runs).items():
         best = best_run(group)
         if best is not None and not summary_path(best.folder).exists():

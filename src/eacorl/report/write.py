@@ -19,10 +19,20 @@ from eacorl.report.agreement import design_spread_section, success_section
 from eacorl.report.curves import fitness_figure, learning_figure
 from eacorl.report.designs import hardware_table, heatmap_figure, radar_figure
 from eacorl.report.pareto import pareto_section
-from eacorl.report.runs import Run, best_run, by_method, find_runs, fitness_labels, method_label
+from eacorl.report.runs import (
+    Run,
+    best_run,
+    by_method,
+    find_runs,
+    fitness_labels,
+    method_label,
+    readable_columns,
+)
 from eacorl.report.stats import (
     MethodSummary,
+    best_name,
     compare_methods,
+    digits,
     known_optimum,
     mean_std,
     median_quartiles,
@@ -33,7 +43,10 @@ from eacorl.report.verify import verify_section
 from eacorl.utils.atomic import atomic_write_text
 
 
-def write_report(root: Path) -> Path:
+def write_report(root: str | Path) -> Path:
+    """Write report.md and its figures (in root/figures) for a comparison folder or one run folder;
+    returns the report's path."""
+    root = Path(root)
     runs = find_runs(root)
     if not runs:
         raise ConfigError(f"report: no run folder (with a config.yaml) in '{root}'")
@@ -97,25 +110,35 @@ def write_report(root: Path) -> Path:
     lines += ["## Fitness heat-maps", "", *_heatmaps(root, best, designs, figures, missing)]
     lines += ["## Actuator demand", "", *_demand(root, best, figures, missing)]
     lines += _every_seed_speed(groups, missing)
-    lines += ["## The best chin-up" if "chinup" in tasks else "## The best episode", ""]
+    lines += [
+        "## The best chin-up" if any(t.startswith("chinup") for t in tasks) else "## The best episode",
+        "",
+    ]
     lines += _filmstrips(root, best, missing)
     return _finish(root, lines, missing)
 
 
 def _runs_table(groups: dict[str, list[Run]], missing: list[str]) -> list[str]:
+    readable = readable_columns([r for runs in groups.values() for r in runs])
+    best = [best_name(c) for c in readable]
     lines = [
-        "| method | seed | generations | designs evaluated | env steps | fitness | J* | folder |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| method | seed | generations | designs evaluated | env steps | fitness | "
+        + " | ".join(best)
+        + " | "
+        "folder | node |",
+        "| --- | --- | --- | --- | --- | --- | " + "--- | " * len(best) + "--- | --- |",
     ]
     for method, runs in groups.items():
         for run in runs:
             total = run.cfg.evolution.generations
             done = run.generations_done
             steps = int(run.table["env_steps"].max()) if run.table else 0
+            values = " | ".join(_value(run.best_value(c), digits(c)) for c in readable)
             lines.append(
                 f"| {method_label(method)} | {run.seed} | {done}/{total} | "
                 f"{len(run.table.get('fitness', []))} | "
-                f"{steps:,} | `{run.fitness_definition}` | {run.best_fitness:.3f} | `{run.folder}` |"
+                f"{steps:,} | `{run.fitness_definition}` | {values} | `{run.folder}` | "
+                f"{', '.join(run.nodes()) or '—'} |"
             )
             if done < total:
                 missing.append(
@@ -126,23 +149,38 @@ def _runs_table(groups: dict[str, list[Run]], missing: list[str]) -> list[str]:
 
 
 def _results_table(summaries: dict, labels: list[str]) -> list[str]:
+    # J* where it reads; where its fitness has tiers (Fitness.readable), its best design's success and
+    # return, which are there in any case, say what J* is without the offset between the tiers.
+    shows_j = any("fitness" in s.readable for s in summaries.values())
+    j_header = "best fitness J* median [Q1, Q3] | lowest J* | " if shows_j else ""
     lines = [
-        "| method | seeds | best fitness J* median [Q1, Q3] | lowest J* | return of best design | "
-        "success of best design | success in final generation |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        f"| method | seeds | {j_header}return of best design | success of best design | "
+        "success in final generation |",
+        "| --- | --- | " + "--- | --- | " * shows_j + "--- | --- | --- |",
     ]
     for s in summaries.values():
+        j_cells = f"{median_quartiles(s.best_fitness)} | {np.min(s.best_fitness):.3f} | " if shows_j else ""
         lines.append(
-            f"| {s.label} | {s.seeds} | {median_quartiles(s.best_fitness)} | {np.min(s.best_fitness):.3f} | "
+            f"| {s.label} | {s.seeds} | {j_cells}"
             f"{mean_std(s.best_return)} | {mean_std(s.best_success, 2)} | {mean_std(s.final_success, 2)} |"
         )
+    tiers = (
+        ""
+        if shows_j
+        else " J ranks by tiers: its best design's success and return say what J* is, without the offset "
+        "between the tiers."
+    )
     lines += [
         "",
-        f"Fitness J (lower is better): {'; '.join(labels)}. The best design is the one of J*; its return is "
-        "the mean episode return of its environments, its success the task's success rate (n/a where the "
-        "task has none).",
+        f"Fitness J (lower is better): {'; '.join(labels)}.{tiers} The best design is the one of J*; its "
+        "return is the mean episode return of its environments, its success the task's success rate (n/a "
+        "where the task has none); mean ± std over seeds.",
     ]
     return lines
+
+
+def _value(value: float, decimals: int) -> str:
+    return "n/a" if np.isnan(value) else f"{value:.{decimals}f}"
 
 
 def _statistics(

@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from eacorl.codesign.fitness import fitness_named
 from eacorl.codesign.loop import CodesignResult, Progress, run_codesign
 from eacorl.codesign.run_store import RunStore
 from eacorl.codesign.sweep import FitnessGrid, parse_pairs, sweep_grid
@@ -21,7 +23,12 @@ from eacorl.design import design_map_of
 from eacorl.design.design_map import DesignMap
 from eacorl.design.design_space import DesignSpace
 from eacorl.envs import CodesignEnv, make_env
+from eacorl.utils.checkpoint import space_for
 
+# What a run that ran out of space keeps, and how it goes on (eacorl.utils.checkpoint.space_for).
+_ONCE_THERE_IS_SPACE = (
+    "every committed generation is kept; free some space, then continue with `eacorl resume {folder}`"
+)
 PRINT_EVERY = 10  # PPO iterations between console lines
 SWEEP_RESOLUTION = 7  # grid points per group of a run's sweep
 
@@ -45,7 +52,7 @@ def build(cfg: RunCfg) -> Built:
 
 
 def start(cfg: RunCfg, out: str | Path | None = None) -> CodesignResult:
-    """Run a co-design of `cfg` into the new run folder `out` (default runs/<task>_<method>_s<seed>_<time>).
+    """Run a co-design of `cfg` into the new run folder `out` (default `runs/<task>_<method>_s<seed>_<time>`).
 
     Returns the run's result: its best design and fitness.
     """
@@ -63,16 +70,19 @@ def start(cfg: RunCfg, out: str | Path | None = None) -> CodesignResult:
         )
     # Build everything a bad config, design map or model can break before the run folder exists.
     built = build(cfg)
-    folder.mkdir(parents=True, exist_ok=True)
-    save_config(cfg, folder / "config.yaml")
-    return _run(built, folder)
+    with space_for(folder, _ONCE_THERE_IS_SPACE.format(folder=folder)):
+        folder.mkdir(parents=True, exist_ok=True)
+        save_config(cfg, folder / "config.yaml")
+        return _run(built, folder)
 
 
 def resume(run: str | Path) -> CodesignResult:
     """Continue the run folder `run` from its config.yaml and newest intact checkpoint (a finished one
     just returns its result)."""
     folder = Path(run)
-    return _run(build(load_run_config(folder / "config.yaml")), folder)
+    built = build(load_run_config(folder / "config.yaml"))
+    with space_for(folder, _ONCE_THERE_IS_SPACE.format(folder=folder)):
+        return _run(built, folder)
 
 
 def _run(built: Built, out: Path) -> CodesignResult:
@@ -101,19 +111,21 @@ def _run(built: Built, out: Path) -> CodesignResult:
     )
 
     def report(p: Progress) -> None:
+        others = [c for c in ("return", "success") if c not in p.readable]
+        beside = f" ({_as_read(p.generation_best_row, others, 'J')})" if others else ""
         print(
-            f"[generation {p.generation}/{p.generations}] J* = {p.best_fitness:.3f} | "
-            f"this generation's best {p.generation_best:.3f} (return {p.generation_best_return:.1f}, "
-            f"success {p.generation_best_success:.0%}) | {p.env_steps:,} env steps | "
-            f"elapsed {_hms(p.elapsed_s)} | left ~{_hms(p.remaining_s)}",
+            f"[generation {p.generation}/{p.generations}] best: {_as_read(p.best_row, p.readable, 'J*')} | "
+            f"this generation's best: {_as_read(p.generation_best_row, p.readable, 'J')}{beside} | "
+            f"{p.env_steps:,} env steps | elapsed {_hms(p.elapsed_s)} | left ~{_hms(p.remaining_s)}",
             flush=True,
         )
 
     result = run_codesign(cfg, space, trainer, store, on_progress=report)
+    best_row = min(result.records, key=lambda row: row["fitness"])
     print(
         f"best design (generation {result.best_generation}): "
         + ", ".join(f"{k}={v:.3f}" for k, v in space.as_dict(result.best_design).items())
-        + f"  J* = {result.best_fitness:.3f}"
+        + f"; {_as_read(best_row, fitness_named(cfg).readable, 'J*')}"
     )
     print(f"run folder: {out} (best.json, generations.csv, policy.onnx)")
     return result
@@ -121,7 +133,7 @@ def _run(built: Built, out: Path) -> CodesignResult:
 
 def sweep(run: str | Path, grid: str = "all", resolution: int = SWEEP_RESOLUTION) -> list[FitnessGrid]:
     """Fitness of the run's best policy over grids of two design groups ('a,b', 'a,b;c,d' or 'all' pairs),
-    the others at the best design; each saved as RUN/sweeps/<a>__<b>.npz."""
+    the others at the best design; each saved as `RUN/sweeps/<a>__<b>.npz`."""
     from eacorl.rl.ppo_trainer import PpoTrainer
 
     folder = Path(run)
@@ -157,6 +169,18 @@ def oracle(cfg: RunCfg, resolution: int | None = None) -> Any:
     robot and bounds; `resolution`: grid points per group (None: the oracle's own)."""
     kwargs = {"resolution": resolution} if resolution else {}
     return resolve_task(cfg.task).optimum(cfg, **kwargs)
+
+
+def _as_read(row: dict[str, Any], columns: Sequence[str], fitness: str) -> str:
+    """A design's figures of generations.csv as a reader reads them: its fitness as `fitness` = J, its
+    success as a percentage, any other by its name (Fitness.readable says which to read in place of J)."""
+
+    def text(column: str, value: float) -> str:
+        if column == "fitness":
+            return f"{fitness} = {value:.3f}"
+        return f"success {value:.0%}" if column == "success" else f"{column} {value:.3f}"
+
+    return ", ".join(text(c, float(row[c])) for c in columns)
 
 
 def _hms(seconds: float) -> str:

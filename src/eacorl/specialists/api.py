@@ -64,8 +64,7 @@ def verify(
     budget = default_iterations(source.cfg) if iterations is None else iterations
     if budget < 1:
         raise ConfigError(f"verify --iterations: a specialist trains at least 1 PPO iteration, got {budget}")
-    if seeds < 1:
-        raise ConfigError(f"verify --seeds: need at least 1 seed, got {seeds}")
+    check_seeds(seeds)
     chosen = chosen_designs(source, designs)
     _check_specialists(source, budget)
     specs = specialist_specs(source, chosen, seeds, budget)
@@ -86,6 +85,7 @@ def verify(
 def best_design_specialists(run: str | Path, iterations: int | None, seeds: int) -> tuple[Run, list[RunSpec]]:
     """The specialists of a run's best design alone, checked against those already below RUN/verify: a
     benchmark's, where the `fixed` method's own runs verify the original design."""
+    check_seeds(seeds)
     source = load_run(Path(run).resolve())
     budget = default_iterations(source.cfg) if iterations is None else iterations
     _check_specialists(source, budget)
@@ -108,9 +108,15 @@ def verify_best_here(
     return write_summary(source, summary_rows(source))
 
 
+def check_seeds(seeds: int) -> None:
+    """A design needs at least one specialist: with none, it has no figure to report."""
+    if seeds < 1:
+        raise ConfigError(f"verify --seeds: need at least 1 seed (one specialist per design), got {seeds}")
+
+
 def _job(run: Run, spec: RunSpec, gpus_per_run: float) -> Job:
     label = f"specialist {design_label(run.space, specialist_design(run.space, spec.cfg))} seed {spec.seed}"
-    return Job(label, execute_run, (spec,), *resources(spec.cfg, gpus_per_run))
+    return Job(label, execute_run, (spec,), *resources(spec.cfg, gpus_per_run), spec.folder)
 
 
 def _check_specialists(run: Run, budget: int) -> None:

@@ -2,7 +2,8 @@
 
 A specialist is a function of its config alone (design, seed, budget, the task's settings): two runs whose
 best designs agree plan specialists of one config, which train to the same bits (the `fixed` method's 10
-seeds of docs/results/benchmark_cpu/strider hold one ONNX file per specialist seed, byte for byte). So a
+seeds of docs/results/benchmark_cpu/strider held one ONNX file per specialist seed, byte for byte, at
+commit d444b2a). So a
 benchmark job, before it trains a specialist, looks for a finished one of the same folder name and config
 below another run of its task and copies it, recording in COPIED_FROM where from (relative to the copy).
 

@@ -8,8 +8,11 @@ a pickled eacorl object, cmaes.pkl; it is still read (eacorl.evolution.legacy).
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import hashlib
 import json
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -34,6 +37,27 @@ class CheckpointError(RunFolderError):
 
 class CheckpointFormatError(RunFolderError):
     """A checkpoint this eacorl cannot read as it is: another format, or another optimizer's state."""
+
+
+class FolderFullError(RunFolderError):
+    """A folder whose writes failed for lack of space: a full disk, a quota, a file-size limit."""
+
+
+# The errors of a write that found no space: ENOSPC a full disk, EDQUOT a quota, EFBIG a file-size limit.
+NO_SPACE = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG})
+
+
+@contextlib.contextmanager
+def space_for(folder: str | Path, then: str) -> Iterator[None]:
+    """Writes into `folder`; one that finds no space is a FolderFullError naming the folder, the file and
+    `then` (what is kept, and what to do once there is space again)."""
+    try:
+        yield
+    except OSError as err:
+        if err.errno not in NO_SPACE:
+            raise
+        file = f" (writing '{err.filename}')" if err.filename else ""
+        raise FolderFullError(f"folder '{folder}': {err.strerror}{file}; {then}") from None
 
 
 def write_manifest(directory: Path) -> None:

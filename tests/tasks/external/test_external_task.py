@@ -1,5 +1,6 @@
-"""A task written outside the package (the guide's example, docs/writing_a_task.md) co-designs, resumes in a
-new process, and every command that reads its run folder finds the task again from config.yaml alone."""
+"""A task written outside the package (the guide's example, docs/howto/your-own-task.md) co-designs,
+resumes in a new process, and every command that reads its run folder finds the task again from
+config.yaml alone."""
 
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ from eacorl.config import load_config, resolve_task
 from eacorl.design.design_map import design_map_for
 
 FIXTURE = Path(__file__).parents[3] / "examples" / "reach" / "src" / "reach"
-GUIDE = Path(__file__).parents[3] / "docs" / "writing_a_task.md"
+GUIDE = Path(__file__).parents[3] / "docs" / "howto" / "your-own-task.md"
 
 TINY = [
     "--seed", "5", "evolution.population_size=4", "evolution.parents=2",
@@ -102,7 +103,9 @@ def _views(run: Path) -> dict[str, str]:
 
 
 def test_the_guide_shows_the_fixture_files_exactly():
-    blocks = dict(re.findall(r"<!-- file: (\S+) -->\n```[a-z]*\n(.*?)```\n", GUIDE.read_text(), re.DOTALL))
+    # a file's block, after its marker and the line that tells the docs' snippet test not to run it
+    block = r"<!-- file: (\S+) -->\n(?:<!-- skip-test:[^\n]*-->\n)?```[a-z]*\n(.*?)```\n"
+    blocks = dict(re.findall(block, GUIDE.read_text(), re.DOTALL))
     files = {
         f"reach/{p.relative_to(FIXTURE)}": p.read_text()
         for p in sorted(FIXTURE.rglob("*"))
@@ -110,7 +113,7 @@ def test_the_guide_shows_the_fixture_files_exactly():
     }
     assert sorted(blocks) == sorted(files)
     for name, text in files.items():
-        assert blocks[name] == text, f"docs/writing_a_task.md shows another {name} than {FIXTURE}"
+        assert blocks[name] == text, f"docs/howto/your-own-task.md shows another {name} than {FIXTURE}"
 
 
 def test_codesign_then_resume_and_read_in_a_new_process(task_root, on_path, tmp_path):

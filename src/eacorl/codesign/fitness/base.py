@@ -20,6 +20,11 @@ class Fitness:
     """
 
     label: str | None = None  # how reports and the per-generation line name it (None: its name)
+    # What a reader reads in its place (the per-generation line, the reports' tables and figures): the
+    # columns of a design's generations.csv row that J is made of, the one that ranks first first. The
+    # default, ("fitness",), is J itself, one figure that reads; a fitness of tiers (success-then-return:
+    # ("success", "return")) names its parts, so that no reader sees the offset between the tiers.
+    readable: tuple[str, ...] = ("fitness",)
 
     def __init__(self, name: str, cfg: RunCfg) -> None:
         self.name = name  # as registered, and as codesign.fitness selects it

@@ -23,6 +23,7 @@ class SuccessThenReturn(Fitness):
     """
 
     label = "−(mean return + 10⁶ · [success ≥ 50 %])"
+    readable = ("success", "return")  # its tiers' figures: what a reader reads instead of J
     THRESHOLD = 0.5
     OFFSET = 1e6  # B
 

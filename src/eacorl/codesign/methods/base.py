@@ -16,11 +16,18 @@ Policies = dict[str, Policy]
 
 
 class Method:
-    """One co-design method. Subclass it, override what differs, and register it (register_method)."""
+    """One co-design method. Subclass it, override what differs, and register it (register_method, or
+    the entry point group eacorl.methods). It is built as `cls(name)`, name as registered.
 
-    evolves = True  # whether an optimizer proposes the designs (False: no optimizer, nothing to save)
-    # How reports show it: its label (None: its name), its colour (None: one of the report's spare ones),
-    # the marker of its best design, and what its first training phase is called.
+    Attributes:
+        evolves: Whether an optimizer proposes the designs (False: no optimizer, nothing to save).
+        label: How reports show it (None: its name).
+        color: Its colour in the reports (None: one of the report's spare ones).
+        marker: The matplotlib marker of its best design.
+        first_phase: What its first training phase is called.
+    """
+
+    evolves = True
     label: str | None = None
     color: str | None = None
     marker: str = "o"

@@ -11,15 +11,12 @@ A cost of your own is one subclass, registered by name (eacorl.design.costs.regi
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
+from eacorl.design.design_space import DesignSpace
 from eacorl.design.errors import DesignError
-from eacorl.design.laws import ActuatorLaw
-
-if TYPE_CHECKING:
-    from eacorl.design.design_space import DesignGroup, DesignSpace, HardwareActuator
+from eacorl.design.laws import ActuatorLaw, DesignGroup
+from eacorl.design.quantities import HardwareActuator
 
 
 class Cost:

@@ -19,12 +19,11 @@ from __future__ import annotations
 
 from typing import Any
 
+from eacorl.design.costs.base import Cost
 from eacorl.utils.registry import Registry
 
 
 def _is_cost(target: Any) -> bool:
-    from eacorl.design.costs.base import Cost
-
     return isinstance(target, type) and issubclass(target, Cost)
 
 

@@ -15,11 +15,11 @@ class ChinupRewardWeights:
     chin_up: float = 30.0
     # Not the original's (0 keeps its reward): the head's rise above its start height, in m. The chin-up
     # term's exp(-d^2) pays only ~12 % more with the head at the bar than 0.23 m under it; this slope leads
-    # to the swing that takes the head over the bar (README, "Where the chin-up stands").
+    # to the swing that takes the head over the bar (docs/concepts/tasks.md, "The presets").
     head_height: float = 0.0
     # Not in the original (which does not say): the load that the bar puts on any part of the robot other
     # than its hands, as a multiple of the robot's weight (capped at 5). A robot that rests its head on the
-    # bar or clamps the bar between hands and head pays for it (README, "A chin-up that is a chin-up").
+    # bar or clamps the bar between hands and head pays for it (docs/concepts/tasks.md, "chinup").
     body_bar_load: float = -10.0
     hollow_cylinder: float = -2.0
     base_position: float = -2.0

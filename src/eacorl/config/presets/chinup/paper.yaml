@@ -2,8 +2,8 @@
 # on a 2-core CPU it takes far longer than the original's four days on one GPU.
 design:
   bounds: [0.5, 4.0]
-  # actuator_model is the default, motor: a joint cannot outrun qdot_max(d) in the physics (README, "Design
-  # laws, and the actuator models"). The original's literal reading: design.actuator_model=limits.
+  # actuator_model is the default, motor: a joint cannot outrun qdot_max(d) in the physics
+  # (docs/concepts/actuators.md). The original's literal reading: design.actuator_model=limits.
 evolution:
   population_size: 50      # N_pop
   generations: 50          # N_evol

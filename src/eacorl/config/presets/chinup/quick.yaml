@@ -4,7 +4,7 @@
 #
 # At this budget the original reward (the `paper` preset) only teaches the robot to hang still: its
 # regularisation penalties (torque, joint acceleration, limits, ...) make every exploratory pull cost more
-# than the chin-up term pays for the height gained. So this preset (README, "Where the chin-up stands"):
+# than the chin-up term pays for the height gained. So this preset (docs/concepts/tasks.md, "The presets"):
 #   - adds a head-height term (50 per m the head rises above its start height, not in the original): the
 #     chin-up term's exp(-d^2) pays only ~12 % more with the head at the bar than 0.23 m under it, and
 #     without more slope there the policy pulls to ~0.2 m under the bar and holds instead of swinging over;
