@@ -84,7 +84,9 @@ def benchmark_kills(root: Path, runs: int, kills: int, rng: random.Random) -> di
     figures = {"kills": 0, "killed": 0, "tracebacks": 0, "identical": 0, "different": 0}
     for r in range(runs):
         out = root / f"bench_killed_{r}"
-        for delay in sorted(rng.uniform(0, duration) for _ in range(kills)):
+        # Each killed process resumes the last one's work, so each lives a share of the whole run: the kills
+        # then fall across it, not after it has ended.
+        for delay in (rng.uniform(0.2, 1.0) * duration / (kills + 1) for _ in range(kills)):
             proc = subprocess.Popen(
                 command(out),
                 stdout=subprocess.DEVNULL,

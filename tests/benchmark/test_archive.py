@@ -33,6 +33,7 @@ def _evil_archive(path: Path, name: str) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_an_archive_carries_a_study_to_a_fresh_folder_that_continues_it(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -37,6 +37,7 @@ def _suite_file(tmp_path: Path, suite: object, text: str | None = None) -> str:
     return str(path)
 
 
+@pytest.mark.slow
 def test_suite_runs_resumes_and_reports(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     suite = _suite_file(tmp_path, TINY_SUITE)
     out = tmp_path / "bench"
@@ -75,6 +76,7 @@ def test_suite_runs_resumes_and_reports(tmp_path: Path, capsys: pytest.CaptureFi
     assert f"gearlift: {label}, median {medians[lowest]:.3f}" in summary
 
 
+@pytest.mark.slow
 def test_a_verifying_suite_trains_each_best_designs_specialists(tmp_path: Path) -> None:
     """Each run's job goes on to its best design's specialists; the summary tests the methods on them too;
     a specialist lost is the only thing made again."""
@@ -112,6 +114,7 @@ def test_a_verifying_suite_trains_each_best_designs_specialists(tmp_path: Path) 
     assert RunStore(lost).completed_generations() == 1
 
 
+@pytest.mark.slow
 def test_an_export_keeps_the_finished_results_and_a_copy_of_it_continues_the_suite(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -279,6 +282,7 @@ TWO_TASKS = {
 }
 
 
+@pytest.mark.slow
 def test_each_task_is_reported_once_its_runs_are_done(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -368,6 +372,7 @@ def test_shipped_suites_plan_one_thread_runs(tmp_path: Path) -> None:
     assert all(set(t.methods) == {"ea-corl", "pt-ft", "fixed", "random-search"} for t in cpu.values())
     assert all(t.seeds >= 10 for name, t in cpu.items() if name != "chinup") and cpu["chinup"].seeds >= 6
     assert all(t.verify is not None and t.verify.iterations >= 1 for t in cpu.values())
+    assert cpu["chinup"].verify.seeds >= 5  # enough specialists to tell designs apart (cpu.yaml)
     for name in shipped_suites():
         for entry in load_suite(name).tasks:
             # One thread each, so that the runner packs two on two cores.

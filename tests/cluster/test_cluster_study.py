@@ -21,6 +21,9 @@ from eacorl.report.runs import find_runs, load_run
 QUIET = ["--sweep-resolution", "0", "--no-filmstrip"]
 METHODS = ["fixed", "random-search"]  # two one-CPU runs: one on each worker node
 
+# A study on a three-node cluster takes about a minute: the slow set, which CI runs (.ci/run).
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def compared(ray_cluster, tmp_path_factory: pytest.TempPathFactory) -> Path:

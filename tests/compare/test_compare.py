@@ -36,6 +36,7 @@ def resume_calls(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     return calls
 
 
+@pytest.mark.slow
 def test_compare_continues_only_unfinished_runs(
     tmp_path: Path, resume_calls: list[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -108,6 +109,7 @@ def test_resources_declared_to_ray() -> None:
     assert jobs.ray_num_cpus(0, largest_node_cpus=16.0) == 16.0
 
 
+@pytest.mark.slow
 def test_compare_on_a_local_ray(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     ray = pytest.importorskip("ray")
     # A new instance here ('local'), never one that runs already (a cluster of tests/cluster): on 127.0.0.1

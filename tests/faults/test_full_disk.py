@@ -51,6 +51,7 @@ def test_a_run_whose_disk_fills_stops_in_one_line_keeps_its_generations_and_resu
         assert not list(run.rglob("*.tmp*"))
 
 
+@pytest.mark.slow
 def test_a_report_on_a_full_disk_stops_in_one_line_and_writes_once_there_is_space(reference):
     with full_disk() as disk:
         run = disk.folder / "run"

@@ -230,7 +230,10 @@ def test_tensorboard_log_continues_across_calls(tmp_path):
 
     events = EventAccumulator(str(tmp_path))
     events.Reload()
-    assert [e.step for e in events.Scalars("Loss/learning_rate")] == [0, 1, 2, 3]
+    # In the order written: TensorBoard reads a folder's event files in name order, and a name's writer count
+    # sorts "10" before "9".
+    scalars = sorted(events.Scalars("Loss/learning_rate"), key=lambda e: e.wall_time)
+    assert [e.step for e in scalars] == [0, 1, 2, 3]
 
 
 class RampRecordingEnv(GearedReachEnv):

@@ -117,6 +117,7 @@ def test_verify_repeats_no_finished_specialist_and_resumes_a_killed_one(
     assert list(resumed.table["folder"]) == list(verified.table["folder"])
 
 
+@pytest.mark.slow
 def test_verify_on_a_local_ray(verified, tmp_path: Path) -> None:
     ray = pytest.importorskip("ray")
     run = tmp_path / "run"

@@ -116,6 +116,7 @@ def test_the_guide_shows_the_fixture_files_exactly():
         assert blocks[name] == text, f"docs/howto/your-own-task.md shows another {name} than {FIXTURE}"
 
 
+@pytest.mark.slow
 def test_codesign_then_resume_and_read_in_a_new_process(task_root, on_path, tmp_path):
     reference = tmp_path / "reference"
     assert main(["codesign", "--task", "reach:TASK", "--out", str(reference), *TINY]) == 0

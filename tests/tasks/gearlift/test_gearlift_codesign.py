@@ -8,9 +8,12 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from eacorl.cli.main import main
 
 
+@pytest.mark.slow
 def test_codesign_finds_the_oracle_optimum(tmp_path, capsys):
     assert main(["sweep", "--task", "gearlift", "--oracle"]) == 0
     line = capsys.readouterr().out.strip().splitlines()[-1]

@@ -32,4 +32,8 @@ tasks:
     preset: quick
     seeds: 6
     overrides: [env.num_threads=1, ppo.update_torch_threads=1]
-    verify: {iterations: 300, seeds: 2}
+    # 5 specialists a design: the fewest at which one design whose specialists all succeed and another whose
+    # specialists succeed once differ by Fisher's exact test (p = 0.048; with 4, p = 0.14), and 5 of 5's
+    # Wilson 95 % interval [0.57, 1] excludes a coin flip. The chin-up's success hinges on the training
+    # seed (2 specialists decided nothing there: benchmark_cpu, 2026-12-24).
+    verify: {iterations: 300, seeds: 5}

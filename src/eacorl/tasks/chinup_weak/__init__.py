@@ -1,19 +1,20 @@
 """The chin-up on a weaker RH5: eacorl's variant, not the original study's; registered as task 'chinup-weak'
 (entry point group eacorl.tasks).
 
-Its one change from 'chinup' is design.torque_limit_scale = 0.7: every torque limit of RH5's design map
-times 0.7, so tau_max(d) = 0.7 tau_default d. The original study states that RH5 as built cannot do the
+Its one change from 'chinup' is design.torque_limit_scale = 0.6: every torque limit of RH5's design map
+times 0.6, so tau_max(d) = 0.6 tau_default d. The original study states that RH5 as built cannot do the
 chin-up within its joint limits (SPEC.md section 3); in our model it does (the `fixed` method succeeds in 5
-of 6 seeds on 'chinup'). 0.7 is the mildest scale tried at which the robot as built (the `fixed` method)
-fails the chin-up in every seed tried (seeds 0-2 at the `quick` budget), so co-design has something to fix.
-Task, config, environment, presets and robot are the chin-up's.
+of 6 seeds on 'chinup'). With every torque limit scaled, the robot as built (`fixed`, `quick` preset)
+still succeeded at 0.7 in two of three seeds (1 and 2; at 0.8 in seed 0, issue 34); 0.6 is the mildest
+scale at which it failed in every seed tried (docs/results/chinup_premise), so co-design has something to
+fix. Task, config, environment, presets and robot are the chin-up's.
 """
 
 import dataclasses
 
 from eacorl.tasks.chinup import TASK as CHINUP
 
-TORQUE_LIMIT_SCALE = 0.7
+TORQUE_LIMIT_SCALE = 0.6
 
 # The chin-up's definition (task, config, env, robot, presets) with the one default changed.
 TASK = dataclasses.replace(
@@ -23,6 +24,6 @@ TASK = dataclasses.replace(
     note=(
         f"chinup-weak is eacorl's variant of the chin-up, not the original study's: RH5's torque limits x "
         f"{TORQUE_LIMIT_SCALE} (design.torque_limit_scale), the mildest scale at which the robot as built "
-        "(method fixed) fails the chin-up in every seed tried (seeds 0-2, quick preset)."
+        "(method fixed, quick preset) failed the chin-up in every seed tried (docs/results/chinup_premise)."
     ),
 )
