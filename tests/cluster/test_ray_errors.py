@@ -48,6 +48,7 @@ def test_an_address_where_no_cluster_answers(
     assert not (tmp_path / "cmp").exists()
 
 
+@pytest.mark.slow  # after the cluster studies, which connect the driver first
 def test_a_job_that_no_node_has_the_gpus_for(ray_cluster, tmp_path: Path, capsys) -> None:
     assert _compare(tmp_path / "cmp", ray_cluster.address, "device=cuda") == 2
     assert (
@@ -89,6 +90,7 @@ def read_only(tmp_path: Path):
         subprocess.run(["chattr", "-i", str(folder)], check=True)
 
 
+@pytest.mark.slow  # after the cluster studies, which connect the driver first
 def test_a_study_folder_that_a_node_cannot_write(ray_cluster, read_only: Path, capsys) -> None:
     assert _compare(read_only, ray_cluster.address) == 2
     err = _one_line_error(capsys)
