@@ -23,10 +23,9 @@ class Gearlift01Task(GearliftTask):
 
     def reset_state(self, generator: torch.Generator, n: int) -> tuple[torch.Tensor, torch.Tensor]:
         qpos, qvel = self.start_state(n)
-        noise = torch.rand(
-            (n, len(self._qpos_adr)), generator=generator, dtype=qpos.dtype, device=qpos.device
-        )
-        qpos[:, self._qpos_adr] += (2.0 * noise - 1.0) * self.cfg.init_joint_noise
+        joints = torch.as_tensor(self.robot.qpos_adr, device=qpos.device)
+        noise = torch.rand((n, len(joints)), generator=generator, dtype=qpos.dtype, device=qpos.device)
+        qpos[:, joints] += (2.0 * noise - 1.0) * self.cfg.init_joint_noise
         return qpos, qvel
 
 

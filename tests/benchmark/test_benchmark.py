@@ -368,7 +368,20 @@ def test_only_names_a_task_of_the_suite(tmp_path: Path, capsys: pytest.CaptureFi
 def test_shipped_suites_plan_one_thread_runs(tmp_path: Path) -> None:
     assert shipped_suites() == ["cpu", "oracle", "small"]
     cpu = {t.name: t for t in load_suite("cpu").tasks}
-    assert sorted(cpu) == ["cheetah", "chinup", "gearlift", "gearlift-heavy", "reach", "strider"]
+    assert sorted(cpu) == [
+        "cheetah",
+        "chinup",
+        "circle",
+        "gearlift",
+        "gearlift-heavy",
+        "reach",
+        "strider",
+        "swingup",
+    ]
+    oracle = {t.name: t for t in load_suite("oracle").tasks}
+    assert {name: (t.overrides, t.verify) for name, t in oracle.items()} == {
+        name: (cpu[name].overrides, cpu[name].verify) for name in ("swingup", "circle")
+    }  # the same runs, so either suite's runs continue the other's
     assert all(set(t.methods) == {"ea-corl", "pt-ft", "fixed", "random-search"} for t in cpu.values())
     assert all(t.seeds >= 10 for name, t in cpu.items() if name != "chinup") and cpu["chinup"].seeds >= 6
     assert all(t.verify is not None and t.verify.iterations >= 1 for t in cpu.values())

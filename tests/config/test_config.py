@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from eacorl.config import ConfigError, config_to_yaml, load_config, load_run_config, save_config
+from eacorl.config.loader import RUN_CONFIG_END, RUN_CONFIG_HEAD
 
 
 def test_paper_preset_is_the_spec_table_exactly():
@@ -91,7 +92,23 @@ def test_saved_config_repeats_the_run(tmp_path):
     save_config(cfg, tmp_path / "config.yaml")
     again = load_run_config(tmp_path / "config.yaml")
     assert again == cfg
-    assert config_to_yaml(again) == (tmp_path / "config.yaml").read_text()
+    head, *body, end = (tmp_path / "config.yaml").read_text().splitlines()
+    assert (head, end) == (RUN_CONFIG_HEAD, RUN_CONFIG_END)
+    assert config_to_yaml(again) == "".join(f"{line}\n" for line in body)
+
+
+def test_a_saved_config_cut_at_any_line_is_refused_not_read_with_defaults(tmp_path):
+    cfg = load_config("gearlift", overrides=["seed=7", "ppo.learning_rate=0.002"])
+    path = tmp_path / "config.yaml"
+    save_config(cfg, path)
+    lines = path.read_text().splitlines(keepends=True)
+    for kept in range(1, len(lines)):  # every cut at a line boundary is still valid YAML
+        path.write_text("".join(lines[:kept]))
+        with pytest.raises(ConfigError, match="cut short"):
+            load_run_config(path)
+    # A config saved before the end line existed (eacorl 0.2.0) has neither line and is read as it is.
+    path.write_text("".join(lines[1:-1]))
+    assert load_run_config(path) == cfg
 
 
 def test_config_file_layers_over_preset(tmp_path):

@@ -22,7 +22,7 @@ from pathlib import Path
 
 from eacorl.benchmark.suite import SpecialistBudget, SuiteTask
 from eacorl.benchmark.summary import write_summary
-from eacorl.compare.jobs import Job, execute_run, run_job, run_jobs_packed
+from eacorl.compare.jobs import Job, JobsFailed, execute_run, run_job, run_jobs_packed
 from eacorl.compare.pipeline import run_compare
 from eacorl.compare.plan import RunSpec, Status, plan_runs, run_status
 from eacorl.config.schema import ConfigError
@@ -87,7 +87,7 @@ def run_benchmark(
     summarised = summary_tasks if summary_tasks is not None else list(plans)
     reports: dict[str, Path] = {}
     written: list[str] = []  # tasks reported by this call
-    report_failures: list[str] = []
+    report_failures: list[tuple[str, BaseException]] = []
 
     def report_file(name: str) -> Path:
         return out / name / "report.md"
@@ -106,7 +106,7 @@ def run_benchmark(
             written.append(name)
         except Exception as err:  # any error of the task's sweeps or report, raised below
             print(f"benchmark: {name}: the report FAILED: {err}", flush=True)
-            report_failures.append(f"{name}: {err}")
+            report_failures.append((name, err))
 
     # A task is reported as soon as its last job has finished, while other tasks' jobs go on.
     jobs_left = Counter(name for name, _ in pending)
@@ -132,7 +132,7 @@ def run_benchmark(
         else:
             report(name)
     if report_failures:
-        raise RuntimeError("benchmark reports failed:\n" + "\n".join(report_failures))
+        raise JobsFailed("benchmark reports", report_failures)
     summary = out / "summary.md"
     if not written:  # else the last report wrote it, over every task reported by then
         summarise()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from eacorl.benchmark.suite import shipped_suites
 from eacorl.cli.compare_cmd import add_report_arguments
 from eacorl.config.schema import ConfigError
 
@@ -19,7 +20,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "and specialists and resumes the others. Then each task's sweeps, filmstrips and "
         "DIR/<task>/report.md, and DIR/summary.md over all tasks.",
     )
-    p.add_argument("suite", help="a suite .yaml file, or a shipped suite: cpu, small")
+    p.add_argument("suite", help=f"a suite .yaml file, or a shipped suite: {', '.join(shipped_suites())}")
     p.add_argument("--out", required=True, help="benchmark folder: one comparison folder per task")
     p.add_argument(
         "--only", default=None, help="comma-separated task names of the suite to run (default: all)"

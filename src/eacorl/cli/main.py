@@ -22,6 +22,7 @@ from eacorl.cli import (  # noqa: E402
     report_cmd,
     verify_cmd,
 )
+from eacorl.compare.jobs import JobsFailed  # noqa: E402
 from eacorl.config.schema import ConfigError  # noqa: E402
 from eacorl.design.design_space import DesignError  # noqa: E402
 from eacorl.utils.protocols import API_VERSION  # noqa: E402
@@ -145,7 +146,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--torque-limit-scale",
         type=float,
         default=1.0,
-        help="every default torque limit times this, as design.torque_limit_scale (chinup-weak: 0.7)",
+        help="every default torque limit times this, as design.torque_limit_scale (chinup-weak: 0.6)",
     )
     p.set_defaults(func=commands.gears)
 
@@ -162,7 +163,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (ConfigError, DesignError, FloatingPointError) as err:
+    except (ConfigError, DesignError, FloatingPointError, JobsFailed) as err:
         print(f"eacorl {args.command}: error: {err}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # output piped into `head` and the like

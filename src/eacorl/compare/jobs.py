@@ -34,6 +34,30 @@ from eacorl.design import design_map_of
 from eacorl.runs import resume, sweep
 from eacorl.utils.atomic import atomic_write_text
 
+
+class JobsFailed(RuntimeError):
+    """Some jobs of a batch failed and every other one finished: one line, each failed job by its label and
+    its error's first line (a worker's traceback stays in its log). Every run folder keeps what it committed,
+    so the same command retries the failed jobs and skips the finished ones."""
+
+    def __init__(self, what: str, failures: list[tuple[str, BaseException]]) -> None:
+        self.failures = failures
+        reasons = "; ".join(f"{label}: {_first_line(err)}" for label, err in failures)
+        super().__init__(
+            f"{len(failures)} {what} failed ({reasons}); the rest finished, and the same command retries "
+            "the failed ones"
+        )
+
+
+def _first_line(err: BaseException) -> str:
+    # A Ray task's error carries the job's own exception (its cause), whose text is one line more often
+    # than the RayTaskError's, which starts with the remote traceback.
+    cause = getattr(err, "cause", None)
+    shown = cause if isinstance(cause, BaseException) else err
+    lines = [line.strip() for line in str(shown).splitlines() if line.strip()]
+    return f"{type(shown).__name__}: {lines[0]}" if lines else type(shown).__name__
+
+
 # How long an address may take to accept a connection: Ray itself retries one that refuses for many minutes.
 CONNECT_TIMEOUT_S = 5.0
 # How long the nodes may take to answer the check of the study folder (a worker process starts on each).
@@ -112,12 +136,20 @@ def run_jobs(
     """Results of the jobs in order: here, one after another, or as Ray tasks when ray_address is given;
     each progress line starts with `prefix:` (the command's name)."""
     if ray_address is None:
-        results = []
+        results: list[Any] = [None] * len(jobs)
+        failed: list[tuple[str, BaseException]] = []
         for n, job in enumerate(jobs):
             print(f"{prefix}: [{n + 1}/{len(jobs)}] {job.label}", flush=True)
-            results.append(job.fn(*job.args))
+            try:
+                results[n] = job.fn(*job.args)
+            except Exception as err:  # one failed run must not cost the others, as on the worker pool
+                print(f"{prefix}: FAILED {job.label}: {_first_line(err)}", flush=True)
+                failed.append((job.label, err))
+                continue
             if on_done is not None:
                 on_done(n)
+        if failed:
+            raise JobsFailed("jobs", failed)
         return results
     return _run_on_ray(jobs, ray_address, prefix, on_done)
 
@@ -143,7 +175,7 @@ def _run_on_ray(jobs: list[Job], address: str, prefix: str, on_done: OnDone | No
             for n, (job, (cpus, gpus)) in enumerate(zip(jobs, requests, strict=True))
         }
         results: list[Any] = [None] * len(jobs)
-        failed: list[str] = []
+        failed: list[tuple[str, BaseException]] = []
         pending = list(refs)
         started = time.monotonic()
         while pending:
@@ -155,14 +187,14 @@ def _run_on_ray(jobs: list[Job], address: str, prefix: str, on_done: OnDone | No
                 results[n], took = ray.get(done[0])
                 outcome = "done"
             except ray.exceptions.RayError as err:
-                failed.append(f"{jobs[n].label}: {err}")
+                failed.append((jobs[n].label, err))
                 outcome = "FAILED"
             finished = len(jobs) - len(pending)
             print_finished(prefix, outcome, jobs[n].label, finished, len(jobs), started, took)
             if outcome == "done" and on_done is not None:
                 on_done(n)
         if failed:
-            raise RuntimeError("Ray jobs failed:\n" + "\n".join(failed))
+            raise JobsFailed("Ray jobs", failed)
         return results
     finally:
         if started_here:
@@ -355,7 +387,7 @@ def run_jobs_packed(
     if all(_cores_of(job, cores) == cores for job in jobs):
         return run_jobs(jobs, None, prefix, on_done)  # one at a time anyway: no worker processes
     results: list[Any] = [None] * len(jobs)
-    failed: list[str] = []
+    failed: list[tuple[str, BaseException]] = []
     running: dict[Future, int] = {}
     queue = list(range(len(jobs)))
     started = time.monotonic()
@@ -378,14 +410,14 @@ def run_jobs_packed(
                     results[n], took = future.result()
                     outcome = "done"
                 except Exception as err:  # a worker's error of any kind, reported below
-                    failed.append(f"{jobs[n].label}: {err}")
+                    failed.append((jobs[n].label, err))
                     outcome = "FAILED"
                 finished = len(jobs) - len(queue) - len(running)
                 print_finished(prefix, outcome, jobs[n].label, finished, len(jobs), started, took)
                 if outcome == "done" and on_done is not None:
                     on_done(n)
     if failed:
-        raise RuntimeError("jobs failed:\n" + "\n".join(failed))
+        raise JobsFailed("jobs", failed)
     return results
 
 

@@ -77,11 +77,21 @@ def task_defaults(definition: TaskDef) -> dict[str, Any]:
 def load_run_config(path: str | Path) -> RunCfg:
     """Load a saved config.yaml exactly (no preset): a run repeats from it alone."""
     raw = read_config_file(path)
+    _check_whole(Path(path))
     try:
         definition = resolve_task(raw["task"])
     except ConfigError as err:
         raise ConfigError(f"config file '{path}': {err}") from None
     return check_names(build_config(raw, definition.config))
+
+
+def _check_whole(path: Path) -> None:
+    lines = path.read_text().splitlines()
+    if lines and lines[0] == RUN_CONFIG_HEAD and lines[-1] != RUN_CONFIG_END:
+        raise ConfigError(
+            f"config file '{path}' is cut short: its last line is not '{RUN_CONFIG_END}' (the file was "
+            "damaged after it was saved; restore it from a copy of the run)"
+        )
 
 
 def check_names(cfg: RunCfg) -> RunCfg:
@@ -161,8 +171,15 @@ def config_to_yaml(cfg: Any) -> str:
     return yaml.safe_dump(config_to_dict(cfg), sort_keys=False)
 
 
+# A saved run config opens and closes with these lines, so that a file cut at a line boundary (still valid
+# YAML, its lost fields read as defaults) is told from a whole one; files saved before eacorl 0.2.1 have
+# neither line and are read as they are.
+RUN_CONFIG_HEAD = "# eacorl run config: every field of the run; it ends with the line below"
+RUN_CONFIG_END = "# end of the run config"
+
+
 def save_config(cfg: RunCfg, path: str | Path) -> None:
-    atomic_write_text(path, config_to_yaml(cfg))
+    atomic_write_text(path, f"{RUN_CONFIG_HEAD}\n{config_to_yaml(cfg)}{RUN_CONFIG_END}\n")
 
 
 def _plain(value: Any) -> Any:

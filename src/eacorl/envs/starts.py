@@ -1,4 +1,5 @@
-"""What a task's start state knows of a design: where its home pose has its lowest point.
+"""What a task's start state knows of a design: where its home pose has its lowest point; and the start a
+fixed-base task shares (RestStart).
 
 A design whose legs change length stands at another height: ResetDesigns.home_lowest_z, measured here in
 each design's own model by MuJoCo's kinematics, lets a task put every design on its feet
@@ -91,3 +92,30 @@ def task_start_states(
     qpos, qvel = task.reset_state(generator, len(factors), reset)
     qpos, qvel = qpos.double().cpu().numpy(), qvel.double().cpu().numpy()
     return [(qpos[k : k + per_design], qvel[k : k + per_design]) for k in range(0, len(factors), per_design)]
+
+
+class RestStart:
+    """A fixed-base robot's start: the model's qpos0 with every design joint at 0, at rest; a reset adds
+    uniform noise of +-`noise` rad on the design joints (the gear-lift's and swing-up's start)."""
+
+    def __init__(self, robot: Robot, noise: float, device: torch.device | str, dtype: torch.dtype) -> None:
+        start = robot.model.qpos0.copy()
+        start[robot.qpos_adr] = 0.0
+        self.noise = noise
+        self._qpos = torch.as_tensor(start, dtype=dtype, device=device)
+        self._qpos_adr = torch.as_tensor(robot.qpos_adr, device=device)
+        self._nv = robot.model.nv
+
+    def state(self, n: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """n noise-free starts: qpos [n, nq], qvel [n, nv]."""
+        qpos = self._qpos.repeat(n, 1)
+        return qpos, torch.zeros((n, self._nv), dtype=qpos.dtype, device=qpos.device)
+
+    def draw(self, generator: torch.Generator, n: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """n starts with the design joints' noise drawn from `generator`."""
+        qpos, qvel = self.state(n)
+        noise = torch.rand(
+            (n, len(self._qpos_adr)), generator=generator, dtype=qpos.dtype, device=qpos.device
+        )
+        qpos[:, self._qpos_adr] += (2.0 * noise - 1.0) * self.noise
+        return qpos, qvel

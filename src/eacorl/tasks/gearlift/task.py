@@ -18,6 +18,7 @@ import numpy as np
 import torch
 
 from eacorl.envs.robot import Robot
+from eacorl.envs.starts import RestStart
 from eacorl.envs.task import Frame, ResetDesigns
 from eacorl.tasks.gearlift.config import GearliftCfg
 
@@ -64,25 +65,16 @@ class GearliftTask:
         self.shoulder_z = torch.as_tensor(
             model.body_pos[model.site_bodyid[robot.site_ids], 2], dtype=dtype, device=device
         )
-        start = model.qpos0.copy()
-        start[robot.qpos_adr] = 0.0
-        self._start_qpos = torch.as_tensor(start, dtype=dtype, device=device)
-        self._qpos_adr = torch.as_tensor(robot.qpos_adr, device=device)
+        self._start = RestStart(robot, cfg.init_joint_noise, device, dtype)
 
     def start_state(self, n: int) -> tuple[torch.Tensor, torch.Tensor]:
         """The noise-free start: lifts hanging straight down, swings at q = 0, at rest."""
-        qpos = self._start_qpos.repeat(n, 1)
-        return qpos, torch.zeros((n, self.robot.model.nv), dtype=qpos.dtype, device=qpos.device)
+        return self._start.state(n)
 
     def reset_state(
         self, generator: torch.Generator, n: int, designs: ResetDesigns
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        qpos, qvel = self.start_state(n)
-        noise = torch.rand(
-            (n, len(self._qpos_adr)), generator=generator, dtype=qpos.dtype, device=qpos.device
-        )
-        qpos[:, self._qpos_adr] += (2.0 * noise - 1.0) * self.cfg.init_joint_noise
-        return qpos, qvel
+        return self._start.draw(generator, n)
 
     def observations(self, frame: Frame) -> dict[str, torch.Tensor]:
         # q - q_home would only repeat q - q_stop shifted by a constant, so it is left out.

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from eacorl.config.schema import RunCfg
 from eacorl.design.design_map import DesignMap
-from eacorl.envs.backends import make_simulator, simulator_tensors
+from eacorl.envs.assembly import assemble_task
 from eacorl.envs.robot import Robot
 from eacorl.envs.simulator import Simulator
 from eacorl.envs.vec_env import CodesignVecEnv
@@ -16,11 +16,7 @@ def make_task(
     cfg: RunCfg, design_map: DesignMap, num_envs: int | None = None
 ) -> tuple[Robot, Simulator, SwingupTask]:
     """The robot, simulation (cfg.env.num_envs environments, or num_envs) and task of a run."""
-    task_cfg = cfg.task_cfg if cfg.task_cfg is not None else SwingupCfg()
-    robot = Robot(design_map, sites=SITES)
-    device, dtype = simulator_tensors(cfg)
-    task = SwingupTask(task_cfg, robot, dt=robot.timestep * cfg.env.decimation, device=device, dtype=dtype)
-    return robot, make_simulator(cfg, robot, num_envs, task), task
+    return assemble_task(cfg, design_map, SwingupTask, SwingupCfg, SITES, num_envs)
 
 
 def make_env(cfg: RunCfg, design_map: DesignMap) -> CodesignVecEnv:
