@@ -23,6 +23,7 @@ from eacorl.config import load_config, resolve_task
 from eacorl.config.schema import ConfigError
 from eacorl.report.runs import find_runs, read_table
 from eacorl.utils.checkpoint import RunFolderError
+from eacorl.utils.failures import JobsFailed
 
 TINY_SUITE = {
     "methods": ["ea-corl", "fixed"],
@@ -335,7 +336,7 @@ def test_a_failed_report_does_not_stop_the_other_tasks(
     monkeypatch.setattr(runner, "run_compare", failing_first)
     out = tmp_path / "bench"
     tasks = load_suite(_suite_file(tmp_path, TWO_TASKS)).tasks
-    with pytest.raises(RuntimeError, match="first: sweep of first: broken on purpose"):
+    with pytest.raises(JobsFailed, match="first: ConfigError: sweep of first: broken on purpose"):
         run_benchmark(tasks, out, sweep_resolution=0, filmstrips=False, cores=1)
     assert all(RunStore(s.folder).completed_generations() == 1 for t in tasks for s in plan_task(t, out))
     assert (out / "second" / "report.md").is_file() and not (out / "first" / "report.md").exists()

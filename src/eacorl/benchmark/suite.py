@@ -26,18 +26,17 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import yaml
 
+from eacorl.benchmark.shipped import SUITES, shipped_suites
 from eacorl.codesign.methods import method_names
 from eacorl.config import resolve_task
 from eacorl.config.schema import ConfigError
 from eacorl.specialists import DEFAULT_SEEDS
 
-SUITES = resources.files("eacorl.benchmark") / "suites"
 _SUITE_KEYS = {"methods", "seeds", "tasks", "verify"}
 _TASK_KEYS = {"task", "name", "preset", "overrides", "methods", "seeds", "verify"}
 _VERIFY_KEYS = {"iterations", "seeds"}
@@ -75,10 +74,6 @@ class Suite:
         if unknown:
             raise ConfigError(f"--only: no task {unknown} in suite {self.source}; it has {', '.join(names)}")
         return [t for t in self.tasks if t.name in only]
-
-
-def shipped_suites() -> list[str]:
-    return sorted(p.name.removesuffix(".yaml") for p in SUITES.iterdir() if p.name.endswith(".yaml"))
 
 
 def load_suite(name_or_path: str) -> Suite:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from eacorl.benchmark.suite import shipped_suites
+from eacorl.benchmark.shipped import shipped_suites
 from eacorl.cli.compare_cmd import add_report_arguments
 from eacorl.config.schema import ConfigError
 

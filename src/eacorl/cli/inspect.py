@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 from collections import Counter
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -21,7 +22,9 @@ from eacorl.design.actuators import ACTUATOR_MODELS, DEFAULT_ACTUATOR_MODEL
 from eacorl.design.body_laws import LinkLengthLaw, joint_to_joint
 from eacorl.design.design_map import load_design_map
 from eacorl.design.hardware import hardware_values
-from eacorl.envs.robot import Robot
+
+if TYPE_CHECKING:  # the command line starts without torch, which Robot imports
+    from eacorl.envs.robot import Robot
 
 _JOINT_TYPES = {
     mujoco.mjtJoint.mjJNT_FREE: "free",
@@ -63,6 +66,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def inspect(args: argparse.Namespace) -> int:
+    from eacorl.envs.robot import Robot
+
     design_map = dataclasses.replace(
         load_design_map(args.design_map, model=args.model, actuator_model=args.actuator_model),
         torque_limit_scale=args.torque_limit_scale,

@@ -22,9 +22,9 @@ from eacorl.cli import (  # noqa: E402
     report_cmd,
     verify_cmd,
 )
-from eacorl.compare.jobs import JobsFailed  # noqa: E402
 from eacorl.config.schema import ConfigError  # noqa: E402
 from eacorl.design.design_space import DesignError  # noqa: E402
+from eacorl.utils.failures import JobsFailed  # noqa: E402
 from eacorl.utils.protocols import API_VERSION  # noqa: E402
 
 TASK_HELP = (

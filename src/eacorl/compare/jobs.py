@@ -33,30 +33,7 @@ from eacorl.config.schema import ConfigError, RunCfg
 from eacorl.design import design_map_of
 from eacorl.runs import resume, sweep
 from eacorl.utils.atomic import atomic_write_text
-
-
-class JobsFailed(RuntimeError):
-    """Some jobs of a batch failed and every other one finished: one line, each failed job by its label and
-    its error's first line (a worker's traceback stays in its log). Every run folder keeps what it committed,
-    so the same command retries the failed jobs and skips the finished ones."""
-
-    def __init__(self, what: str, failures: list[tuple[str, BaseException]]) -> None:
-        self.failures = failures
-        reasons = "; ".join(f"{label}: {_first_line(err)}" for label, err in failures)
-        super().__init__(
-            f"{len(failures)} {what} failed ({reasons}); the rest finished, and the same command retries "
-            "the failed ones"
-        )
-
-
-def _first_line(err: BaseException) -> str:
-    # A Ray task's error carries the job's own exception (its cause), whose text is one line more often
-    # than the RayTaskError's, which starts with the remote traceback.
-    cause = getattr(err, "cause", None)
-    shown = cause if isinstance(cause, BaseException) else err
-    lines = [line.strip() for line in str(shown).splitlines() if line.strip()]
-    return f"{type(shown).__name__}: {lines[0]}" if lines else type(shown).__name__
-
+from eacorl.utils.failures import JobsFailed, first_line
 
 # How long an address may take to accept a connection: Ray itself retries one that refuses for many minutes.
 CONNECT_TIMEOUT_S = 5.0
@@ -143,7 +120,7 @@ def run_jobs(
             try:
                 results[n] = job.fn(*job.args)
             except Exception as err:  # one failed run must not cost the others, as on the worker pool
-                print(f"{prefix}: FAILED {job.label}: {_first_line(err)}", flush=True)
+                print(f"{prefix}: FAILED {job.label}: {first_line(err)}", flush=True)
                 failed.append((job.label, err))
                 continue
             if on_done is not None:

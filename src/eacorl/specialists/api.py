@@ -24,6 +24,7 @@ from eacorl.config.schema import ConfigError
 from eacorl.design.design_space import DesignError
 from eacorl.report.runs import Run, Table, load_run, read_table
 from eacorl.report.verify import verify_dir
+from eacorl.specialists.defaults import DEFAULT_SEEDS
 from eacorl.specialists.plan import (
     Design,
     chosen_designs,
@@ -34,8 +35,6 @@ from eacorl.specialists.plan import (
 )
 from eacorl.specialists.reuse import copy_finished_twin
 from eacorl.specialists.summary import specialist_design, specialists, summary_rows, write_summary
-
-DEFAULT_SEEDS = 3  # specialist seeds, as compare's default
 
 
 @dataclass
