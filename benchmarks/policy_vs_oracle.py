@@ -4,9 +4,9 @@ best for its policy, and how far is its policy from what the physics allows?
 For each run folder (of a task with an oracle, `TaskDef.oracle`), its best policy is evaluated, one
 deterministic episode per environment as the co-design loop evaluates, over each design group's bounds
 (the other groups at the run's best design). It prints, per run: its best design and the oracle's, each
-factor's distance in percent, and the policy's return along each group's axis with its own optimum there;
-for `swingup`, the time to upright that its return implies (return = seconds upright + 0.5 for a swing
-that ends upright: eacorl.tasks.swingup.config) beside the oracle's minimum time at that design.
+factor's distance in percent, and the policy's return along each group's axis with its own optimum there,
+beside the return of the oracle's own controller at each design where the task has one group (`swingup`:
+its fastest swing-up, held; a return of 0.5 + the seconds upright).
 
     python benchmarks/policy_vs_oracle.py RUN [RUN ...] [--points 15] [--oracle-resolution 0]
 
@@ -30,8 +30,6 @@ from eacorl.design import design_map_of
 from eacorl.rl.ppo_trainer import PpoTrainer
 from eacorl.runs import oracle
 from eacorl.runs.api import make_env
-
-SWINGUP_ENERGY_RETURN = 0.5  # the energy term's sum over an episode that ends upright (weight x 1)
 
 
 def main() -> None:
@@ -78,26 +76,21 @@ def main() -> None:
             print(f"  {group.name}: the policy's best return {returns[top]:.3f} at {axis[top]:.3f}")
             for factor, ret, ok in zip(axis, returns, success, strict=True):
                 line = f"    {group.name}={factor:.3f}: return {ret:.3f}, success {ok:.2f}"
-                if cfg.task == "swingup" and ok < 0.5:
-                    oracle_time = _oracle_time(optimum, factor)
-                    line += f", most episodes do not end upright (the oracle's {oracle_time:.2f} s)"
-                elif cfg.task == "swingup":
-                    upright = ret - SWINGUP_ENERGY_RETURN
-                    line += (
-                        f", time to upright ~{cfg.env.episode_length_s - upright:.2f} s (the oracle's "
-                        f"{_oracle_time(optimum, factor):.2f} s)"
-                    )
+                if len(space.groups) == 1:  # the oracle's own return there: minus its fitness on its grid
+                    line += f" (the oracle's {-_on_oracle_grid(optimum, 'fitness', factor):.3f})"
                 print(line)
         print(
             f"  the oracle's optimum: fitness {optimum.best_fitness:.3f} (this run's J* {_best_j(run):.3f})"
         )
 
 
-def _oracle_time(optimum, factor: float) -> float:
-    """The oracle's minimum swing-up time at `factor`, interpolated over its grid's solved designs."""
+def _on_oracle_grid(optimum, figure: str, factor: float) -> float:
+    """A one-group oracle's figure (its `fitness` or swing-up `times`) at `factor`, interpolated over the
+    designs of its grid it solved."""
     (axis,) = optimum.grid_axes.values()
-    solved = np.isfinite(optimum.times)
-    return float(np.interp(factor, axis[solved], optimum.times[solved]))
+    values = getattr(optimum, figure)
+    solved = np.isfinite(values)
+    return float(np.interp(factor, axis[solved], values[solved]))
 
 
 def _best_j(run: Path) -> float:

@@ -30,7 +30,7 @@ _API = {
     "plan_runs": "eacorl.compare.plan",
     "run_compare": "eacorl.compare.pipeline",
     "write_report": "eacorl.report.write",
-    "verify": "eacorl.specialists",
+    "verify": "eacorl.specialists.api",
     "API_VERSION": "eacorl.utils.protocols",
 }
 
