@@ -23,9 +23,12 @@ from eacorl.report.demand import (
 
 TAU_MAX = np.array([10.0, 20.0, 5.0])  # joints a1, a2 (group arm), l1 (group leg)
 QD_MAX = np.array([2.0, 4.0, 1.0])
+Q_RANGE = np.array([[-1.0, 1.0], [0.0, 2.0], [-np.inf, np.inf]])  # l1 has no range
 
 
-def _record(space: DesignSpace, torque: np.ndarray, qd: np.ndarray, valid: np.ndarray) -> DemandRecord:
+def _record(
+    space: DesignSpace, torque: np.ndarray, qd: np.ndarray, valid: np.ndarray, q: np.ndarray | None = None
+) -> DemandRecord:
     steps, episodes = valid.shape
     return DemandRecord(
         label="best",
@@ -33,6 +36,8 @@ def _record(space: DesignSpace, torque: np.ndarray, qd: np.ndarray, valid: np.nd
         design=np.array([2.0, 1.0]),
         torque=torque,
         qd=qd,
+        q=np.full_like(qd, 0.5) if q is None else q,
+        q_range=Q_RANGE,
         qd_substeps=np.stack([qd / 2, qd], axis=2),  # two substeps a step, the last the step's own
         valid=valid,
         tau_max=TAU_MAX,
@@ -61,7 +66,14 @@ def record(two_group_space: DesignSpace) -> DemandRecord:
     qd[:, 1, 1] = [-5.0, 2.0, 50.0, 50.0]
     # l1: constant half torque, so its RMS is exactly 0.5.
     torque[..., 2] = -2.5
-    return _record(two_group_space, torque, qd, valid)
+    # a1 (range [-1, 1]) comes within 0.02 of its upper end once, a2 (range [0, 2]) to 0.5 of its lower;
+    # a1's 1.0 after episode 2's end does not count.
+    q = np.full((4, 2, 3), 0.5)
+    q[:, 0, 0] = [0.0, 0.98, 0.5, -0.5]
+    q[:, 1, 0] = [0.2, 0.3, 1.0, 1.0]
+    q[:, 0, 1] = [0.5, 1.0, 1.5, 1.0]
+    q[:, 1, 1] = [1.0, 1.0, 2.0, 2.0]
+    return _record(two_group_space, torque, qd, valid, q)
 
 
 def test_fractions_of_a_constructed_case(record: DemandRecord) -> None:
@@ -72,6 +84,8 @@ def test_fractions_of_a_constructed_case(record: DemandRecord) -> None:
     assert demand.rms_torque == pytest.approx([rms_a1, 0.0, 0.5])
     assert demand.peak_speed == pytest.approx([0.0, 1.25, 0.0])
     assert demand.at_speed_limit == pytest.approx([0.0, 2 / 6, 0.0])
+    assert demand.range_margin[:2] == pytest.approx([0.01, 0.25]) and np.isnan(demand.range_margin[2])
+    assert demand.at_range_end == pytest.approx([1 / 6, 0.0, 0.0])
 
 
 def test_table_and_csv(record: DemandRecord, tmp_path: Path) -> None:
@@ -82,8 +96,9 @@ def test_table_and_csv(record: DemandRecord, tmp_path: Path) -> None:
     assert "| peak τ (original) | peak τ (best) | RMS τ (original) |" in header
     assert a1.startswith("| a1 | arm | 0.50 | 1.00 | ")
     assert "| 0% | 50% |" in a1  # at the torque limit: original (half the torque) never, best half the time
-    assert a2.endswith("| 0.00 | 0.00 | 0% | 0% | 1.25 | 1.25 | 33% | 33% |")
-    assert l1.startswith("| l1 | leg | ")
+    assert a2.endswith("| 0.00 | 0.00 | 0% | 0% | 1.25 | 1.25 | 33% | 33% | 0.25 | 0.25 | 0% | 0% |")
+    assert a1.endswith("| 0.25 | 0.01 | 0% | 17% |")  # range margin and at the range end
+    assert l1.startswith("| l1 | leg | ") and l1.endswith("| — | — | 0% | 0% |")  # no range
 
     rows = list(csv.DictReader(write_table_csv([original, record], tmp_path / "t.csv").open()))
     assert [(r["design"], r["joint"]) for r in rows][:4] == [

@@ -31,6 +31,8 @@ class DemandRecord:
     design: np.ndarray  # [G] factors
     torque: np.ndarray  # [T, E, J] drive torque: the PD torque clipped to +-tau_max (Frame.torque)
     qd: np.ndarray  # [T, E, J] joint speed
+    q: np.ndarray  # [T, E, J] joint position
+    q_range: np.ndarray  # [J, 2] each joint's range (+-inf where it has none)
     # [T, E, D, J] joint speed after each of the D physics substeps of each policy step (the last is qd):
     # a peak between two policy steps, which qd alone misses
     qd_substeps: np.ndarray
@@ -99,6 +101,8 @@ def _record(session: PlaySession, tap: _FrameTap, design: np.ndarray, label: str
         design=design,
         torque=per_step["torque"],
         qd=per_step["qd"],
+        q=per_step["q"],
+        q_range=np.asarray(robot.q_range, dtype=float),
         qd_substeps=per_step["qd_substeps"],
         valid=np.stack(valid),
         tau_max=limits.torque[0],
@@ -136,6 +140,7 @@ class _FrameTap:
         self._last = {
             "torque": _numpy(frame.torque).copy(),
             "qd": _numpy(frame.qd).copy(),
+            "q": _numpy(frame.q).copy(),
             "qd_substeps": _numpy(self._sim.substep_qvel[:, :, self._dof_adr]),  # indexing copies
             "contact_force": np.linalg.norm(_numpy(frame.contact_force), axis=-1),
         }

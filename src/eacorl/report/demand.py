@@ -6,7 +6,8 @@ For the original design and the best (or a given) one, from the same start state
   tau = +-tau_max - (tau_max / qdot_max) qdot, on which the delivered torque sits while the drive saturates;
   both designs side by side on the same axes, in units of the original design's limits;
 - a table per joint: peak and RMS torque and peak speed (over the physics substeps) as fractions of the
-  design's limits, and the share of the steps at a limit (DEFINITION);
+  design's limits, the share of the steps at a limit, and how close the joint came to an end of its range
+  (DEFINITION);
 - one episode over time: each group's |tau| / tau_max and |qdot| / qdot_max (its most loaded joint),
   beside the task's contact forces (the chin-up's bar forces and the bar's load on the body).
 
@@ -36,7 +37,9 @@ DEFINITION = (
     f"{1 - AT_LIMIT:.0%} of τ_max(d) (the drive saturates; with the physical actuator model the delivered "
     f"torque is then on the torque–speed line), at the speed limit when |q̇| ≥ {1 - AT_LIMIT:.0%} of "
     "q̇_max(d); the shares are of all policy steps of all episodes. The peak speed is over every physics "
-    "substep of those steps, where a speed can peak between two policy steps."
+    "substep of those steps, where a speed can peak between two policy steps. The range margin is the "
+    "closest the joint came to an end of its range, as a fraction of the range (0: at the end; — for a joint "
+    f"without a range); at the range end: the share of steps within {AT_LIMIT:.0%} of the range of an end."
 )
 _COLUMNS = (  # JointDemand field, table header, format
     ("peak_torque", "peak τ", "{:.2f}"),
@@ -44,6 +47,8 @@ _COLUMNS = (  # JointDemand field, table header, format
     ("at_torque_limit", "at τ limit", "{:.0%}"),
     ("peak_speed", "peak q̇", "{:.2f}"),
     ("at_speed_limit", "at q̇ limit", "{:.0%}"),
+    ("range_margin", "range margin", "{:.2f}"),
+    ("at_range_end", "at range end", "{:.0%}"),
 )
 
 
@@ -56,6 +61,10 @@ class JointDemand:
     at_torque_limit: np.ndarray  # share of steps with |tau| >= (1 - AT_LIMIT) tau_max
     peak_speed: np.ndarray  # max |qd| / qd_max over the physics substeps
     at_speed_limit: np.ndarray  # share of steps with |qd| >= (1 - AT_LIMIT) qd_max
+    # The closest q came to an end of its range, as a fraction of the range (0: at the end, 0.5: never
+    # left its middle); NaN for a joint without a range. At the end: within AT_LIMIT of the range of one.
+    range_margin: np.ndarray
+    at_range_end: np.ndarray  # share of steps with q within AT_LIMIT of the range of an end
 
 
 def joint_demand(record: DemandRecord) -> JointDemand:
@@ -72,12 +81,19 @@ def joint_demand(record: DemandRecord) -> JointDemand:
     def mean(x: np.ndarray) -> np.ndarray:
         return np.where(valid, x, 0.0).sum(axis=(0, 1)) / steps
 
+    low, high = record.q_range[:, 0], record.q_range[:, 1]
+    limited = np.isfinite(low) & np.isfinite(high)
+    width = np.where(limited, high - low, 1.0)
+    # The distance to the nearer end as a fraction of the range; 1 for an unlimited joint (no end).
+    margin = np.where(limited, np.minimum(record.q - low, high - record.q) / width, 1.0)
     return JointDemand(
         peak_torque=peak(torque),
         rms_torque=np.sqrt(mean(torque**2)),
         at_torque_limit=mean(torque >= 1 - AT_LIMIT),
         peak_speed=peak(substep_speed),
         at_speed_limit=mean(speed >= 1 - AT_LIMIT),
+        range_margin=np.where(limited, np.where(valid, margin, np.inf).min(axis=(0, 1)), np.nan),
+        at_range_end=mean(margin <= AT_LIMIT),
     )
 
 
@@ -94,9 +110,13 @@ def demand_table(records: list[DemandRecord]) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
     for j, joint in enumerate(space.joints):
         cells = [joint, _group_name(space, space.joint_group[j])]
-        cells += [fmt.format(getattr(d, field)[j]) for field, _, fmt in _COLUMNS for d in demands]
+        cells += [_cell(fmt, getattr(d, field)[j]) for field, _, fmt in _COLUMNS for d in demands]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def _cell(fmt: str, value: float) -> str:
+    return "—" if np.isnan(value) else fmt.format(value)  # a joint without a range has no margin
 
 
 def peak_speed_table(records: dict[str, DemandRecord]) -> str:

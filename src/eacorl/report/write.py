@@ -110,10 +110,7 @@ def write_report(root: str | Path) -> Path:
     lines += ["## Fitness heat-maps", "", *_heatmaps(root, best, designs, figures, missing)]
     lines += ["## Actuator demand", "", *_demand(root, best, figures, missing)]
     lines += _every_seed_speed(groups, missing)
-    lines += [
-        "## The best chin-up" if any(t.startswith("chinup") for t in tasks) else "## The best episode",
-        "",
-    ]
+    lines += ["## The best episode", ""]
     lines += _filmstrips(root, best, missing)
     return _finish(root, lines, missing)
 
