@@ -1,7 +1,7 @@
 # The oracle benchmark: every method on the two tasks whose best design depends on the control and is known
 # independently of RL (`eacorl sweep --task T --oracle`, so the report gives each run's distance to it):
 #   swingup: a geared pendulum's fastest swing-up on the motor model, by minimum-time trajectory
-#     optimisation (CasADi + IPOPT: pip install 'eacorl[oracle]'); optimum hinge = 1.657 (2.632 s);
+#     optimisation (CasADi + IPOPT: pip install 'eacorl[oracle]'); optimum hinge = 1.650 (2.632 s);
 #   circle: a two-link arm tracking a circle, least copper loss in closed form (the inertia match);
 #     optimum shoulder = 2.019, elbow = 1.324.
 # Each run's best design is judged by specialists (`verify`, the same budget for every design of a task).
