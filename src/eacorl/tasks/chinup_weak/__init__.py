@@ -5,9 +5,9 @@ Its one change from 'chinup' is design.torque_limit_scale = 0.6: every torque li
 times 0.6, so tau_max(d) = 0.6 tau_default d. The original study states that RH5 as built cannot do the
 chin-up within its joint limits (SPEC.md section 3); in our model it does (the `fixed` method succeeds in 5
 of 6 seeds on 'chinup'). With every torque limit scaled, the robot as built (`fixed`, `quick` preset)
-still succeeded at 0.7 in two of three seeds (1 and 2; at 0.8 in seed 0, issue 34); 0.6 is the mildest
-scale at which it failed in every seed tried (docs/results/chinup_premise), so co-design has something to
-fix. Task, config, environment, presets and robot are the chin-up's.
+succeeded at 0.7 in two of three seeds (1 and 2; at 0.8 in seed 0, issue 34) and at 0.6 in one of three
+(seed 2; seeds 0 and 1 failed): 0.6 is the mildest scale tried at which it fails in most seeds, not in
+every one (docs/results/chinup_premise). Task, config, environment, presets and robot are the chin-up's.
 """
 
 import dataclasses
@@ -23,7 +23,8 @@ TASK = dataclasses.replace(
     defaults={"design": {"torque_limit_scale": TORQUE_LIMIT_SCALE}},
     note=(
         f"chinup-weak is eacorl's variant of the chin-up, not the original study's: RH5's torque limits x "
-        f"{TORQUE_LIMIT_SCALE} (design.torque_limit_scale), the mildest scale at which the robot as built "
-        "(method fixed, quick preset) failed the chin-up in every seed tried (docs/results/chinup_premise)."
+        f"{TORQUE_LIMIT_SCALE} (design.torque_limit_scale), the mildest scale tried at which the robot as "
+        "built (method fixed, quick preset) failed the chin-up in most seeds (2 of 3: "
+        "docs/results/chinup_premise)."
     ),
 )
