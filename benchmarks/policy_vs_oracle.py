@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from eacorl.codesign.run_store import RunStore
-from eacorl.codesign.sweep import grid_axis
+from eacorl.codesign.sweep import evaluate_in_batches, grid_axis
 from eacorl.config import load_run_config
 from eacorl.config.loader import config_to_yaml
 from eacorl.design import design_map_of
@@ -64,33 +64,24 @@ def main() -> None:
             axis = grid_axis(group.lower, group.upper, args.points, best[k])
             designs = np.tile(best, (len(axis), 1))
             designs[:, k] = axis
-            returns = np.empty(len(axis))
-            success = np.empty(len(axis))
-            for start in range(0, len(designs), batch):
-                chunk = designs[start : start + batch]
-                padded = np.concatenate([chunk, np.repeat(chunk[-1:], batch - len(chunk), axis=0)])
-                evaluation = trainer.evaluate(policy, padded, cfg.seed)
-                returns[start : start + len(chunk)] = evaluation.reward[: len(chunk)]
-                success[start : start + len(chunk)] = evaluation.success[: len(chunk)]
+            returns, success = evaluate_in_batches(trainer, policy, designs, batch, cfg.seed)
             top = int(np.argmax(returns))
             print(f"  {group.name}: the policy's best return {returns[top]:.3f} at {axis[top]:.3f}")
             for factor, ret, ok in zip(axis, returns, success, strict=True):
                 line = f"    {group.name}={factor:.3f}: return {ret:.3f}, success {ok:.2f}"
                 if len(space.groups) == 1:  # the oracle's own return there: minus its fitness on its grid
-                    line += f" (the oracle's {-_on_oracle_grid(optimum, 'fitness', factor):.3f})"
+                    line += f" (the oracle's {-_oracle_fitness_at(optimum, factor):.3f})"
                 print(line)
         print(
             f"  the oracle's optimum: fitness {optimum.best_fitness:.3f} (this run's J* {_best_j(run):.3f})"
         )
 
 
-def _on_oracle_grid(optimum, figure: str, factor: float) -> float:
-    """A one-group oracle's figure (its `fitness` or swing-up `times`) at `factor`, interpolated over the
-    designs of its grid it solved."""
+def _oracle_fitness_at(optimum, factor: float) -> float:
+    """A one-group oracle's fitness at `factor`, interpolated over the designs of its grid it solved."""
     (axis,) = optimum.grid_axes.values()
-    values = getattr(optimum, figure)
-    solved = np.isfinite(values)
-    return float(np.interp(factor, axis[solved], values[solved]))
+    solved = np.isfinite(optimum.fitness)
+    return float(np.interp(factor, axis[solved], optimum.fitness[solved]))
 
 
 def _best_j(run: Path) -> float:

@@ -93,17 +93,26 @@ def sweep_grid(
     designs = np.tile(base_design, (len(axes[0]) * len(axes[1]), 1))
     designs[:, i] = np.repeat(axes[0], len(axes[1]))
     designs[:, j] = np.tile(axes[1], len(axes[0]))
-    fitness = np.empty(len(designs))
+    reward, success = evaluate_in_batches(trainer, policy, designs, batch_size, seed)
+    shape = (len(axes[0]), len(axes[1]))
+    return FitnessGrid(groups, axes, -reward.reshape(shape), success.reshape(shape), base_design, resolution)
+
+
+def evaluate_in_batches(
+    trainer: PolicyTrainer, policy: Policy, designs: np.ndarray, batch_size: int, seed: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Mean return and success [n] of `policy` on each of the n designs, batch_size designs at a time (the
+    env's population)."""
+    reward = np.empty(len(designs))
     success = np.empty(len(designs))
     for start in range(0, len(designs), batch_size):
         chunk = designs[start : start + batch_size]
         # The env needs exactly batch_size designs; pad the last chunk with repeats and drop them after.
         padded = np.concatenate([chunk, np.repeat(chunk[-1:], batch_size - len(chunk), axis=0)])
         evaluation = trainer.evaluate(policy, padded, seed)
-        fitness[start : start + len(chunk)] = -evaluation.reward[: len(chunk)]
+        reward[start : start + len(chunk)] = evaluation.reward[: len(chunk)]
         success[start : start + len(chunk)] = evaluation.success[: len(chunk)]
-    shape = (len(axes[0]), len(axes[1]))
-    return FitnessGrid(groups, axes, fitness.reshape(shape), success.reshape(shape), base_design, resolution)
+    return reward, success
 
 
 def group_axis(group: DesignGroup, resolution: int, through: float) -> np.ndarray:

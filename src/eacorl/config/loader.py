@@ -77,7 +77,6 @@ def task_defaults(definition: TaskDef) -> dict[str, Any]:
 def load_run_config(path: str | Path) -> RunCfg:
     """Load a saved config.yaml exactly (no preset): a run repeats from it alone."""
     raw = read_config_file(path)
-    _check_whole(Path(path))
     try:
         definition = resolve_task(raw["task"])
     except ConfigError as err:
@@ -85,8 +84,8 @@ def load_run_config(path: str | Path) -> RunCfg:
     return check_names(build_config(raw, definition.config))
 
 
-def _check_whole(path: Path) -> None:
-    lines = path.read_text().splitlines()
+def _check_whole(text: str, path: Path) -> None:
+    lines = text.splitlines()
     if lines and lines[0] == RUN_CONFIG_HEAD and lines[-1] != RUN_CONFIG_END:
         raise ConfigError(
             f"config file '{path}' is cut short: its last line is not '{RUN_CONFIG_END}' (the file was "
@@ -152,7 +151,10 @@ def read_config_file(path: str | Path) -> dict[str, Any]:
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"config file '{path}' does not exist")
-    raw = _yaml_file(path, f"config file '{path}'")
+    where = f"config file '{path}'"
+    text = _read_text(path, where)
+    _check_whole(text, path)
+    raw = _yaml_mapping(text, where)
     raw.setdefault("task", DEFAULT_TASK)
     return raw
 
@@ -191,11 +193,14 @@ def _plain(value: Any) -> Any:
 
 
 def _yaml_file(path: Path | Traversable, where: str) -> dict[str, Any]:
+    return _yaml_mapping(_read_text(path, where), where)
+
+
+def _read_text(path: Path | Traversable, where: str) -> str:
     try:
-        text = path.read_text()
+        return path.read_text()
     except (OSError, UnicodeDecodeError) as err:
         raise ConfigError(f"{where} cannot be read: {err}") from None
-    return _yaml_mapping(text, where)
 
 
 def _yaml_mapping(text: str, where: str) -> dict[str, Any]:
