@@ -27,7 +27,12 @@ Q_RANGE = np.array([[-1.0, 1.0], [0.0, 2.0], [-np.inf, np.inf]])  # l1 has no ra
 
 
 def _record(
-    space: DesignSpace, torque: np.ndarray, qd: np.ndarray, valid: np.ndarray, q: np.ndarray | None = None
+    space: DesignSpace,
+    torque: np.ndarray,
+    qd: np.ndarray,
+    valid: np.ndarray,
+    q: np.ndarray | None = None,
+    stop_torque: np.ndarray | None = None,
 ) -> DemandRecord:
     steps, episodes = valid.shape
     return DemandRecord(
@@ -45,6 +50,7 @@ def _record(
         back_emf=TAU_MAX / QD_MAX,  # the physical model's
         tau_original=TAU_MAX / np.array([2.0, 2.0, 1.0]),
         qd_original=QD_MAX * np.array([2.0, 2.0, 1.0]),
+        stop_torque=np.zeros_like(qd) if stop_torque is None else stop_torque,
         contact_names=("bar",),
         contact_force=np.ones((steps, episodes, 1)),
         body_bar_load=np.zeros((steps, episodes)),
@@ -73,7 +79,12 @@ def record(two_group_space: DesignSpace) -> DemandRecord:
     q[:, 1, 0] = [0.2, 0.3, 1.0, 1.0]
     q[:, 0, 1] = [0.5, 1.0, 1.5, 1.0]
     q[:, 1, 1] = [1.0, 1.0, 2.0, 2.0]
-    return _record(two_group_space, torque, qd, valid, q)
+    # a2's stop (tau_max 20) carries 0.1 and 0.5 of tau_max at two of its valid steps, 0.05 at another;
+    # its 100 N m after episode 2's end does not count.
+    stop = np.zeros((4, 2, 3))
+    stop[:, 0, 1] = [0.0, 2.0, 10.0, 0.0]
+    stop[:, 1, 1] = [1.0, 0.0, 100.0, 100.0]
+    return _record(two_group_space, torque, qd, valid, q, stop)
 
 
 def test_fractions_of_a_constructed_case(record: DemandRecord) -> None:
@@ -86,6 +97,11 @@ def test_fractions_of_a_constructed_case(record: DemandRecord) -> None:
     assert demand.at_speed_limit == pytest.approx([0.0, 2 / 6, 0.0])
     assert demand.range_margin[:2] == pytest.approx([0.01, 0.25]) and np.isnan(demand.range_margin[2])
     assert demand.at_range_end == pytest.approx([1 / 6, 0.0, 0.0])
+    rms_stop_a2 = np.sqrt((0.1**2 + 0.5**2 + 0.05**2) / 6)
+    assert demand.rms_stop_torque[:2] == pytest.approx([0.0, rms_stop_a2]) and np.isnan(
+        demand.rms_stop_torque[2]
+    )
+    assert demand.on_stop[:2] == pytest.approx([0.0, 2 / 6]) and np.isnan(demand.on_stop[2])  # no stop on l1
 
 
 def test_table_and_csv(record: DemandRecord, tmp_path: Path) -> None:
@@ -96,9 +112,10 @@ def test_table_and_csv(record: DemandRecord, tmp_path: Path) -> None:
     assert "| peak τ (original) | peak τ (best) | RMS τ (original) |" in header
     assert a1.startswith("| a1 | arm | 0.50 | 1.00 | ")
     assert "| 0% | 50% |" in a1  # at the torque limit: original (half the torque) never, best half the time
-    assert a2.endswith("| 0.00 | 0.00 | 0% | 0% | 1.25 | 1.25 | 33% | 33% | 0.25 | 0.25 | 0% | 0% |")
-    assert a1.endswith("| 0.25 | 0.01 | 0% | 17% |")  # range margin and at the range end
-    assert l1.startswith("| l1 | leg | ") and l1.endswith("| — | — | 0% | 0% |")  # no range
+    # ... range margin, at the range end, RMS stop torque, on the stop (the original's record: no stop torque)
+    assert a2.endswith("| 1.25 | 1.25 | 33% | 33% | 0.25 | 0.25 | 0% | 0% | 0.00 | 0.21 | 0% | 33% |")
+    assert a1.endswith("| 0.25 | 0.01 | 0% | 17% | 0.00 | 0.00 | 0% | 0% |")
+    assert l1.startswith("| l1 | leg | ") and l1.endswith("| — | — | 0% | 0% | — | — | — | — |")  # no range
 
     rows = list(csv.DictReader(write_table_csv([original, record], tmp_path / "t.csv").open()))
     assert [(r["design"], r["joint"]) for r in rows][:4] == [

@@ -80,6 +80,9 @@ class DesignMap:
     # Multiplies every default torque limit (`torque`, or the model's actuator's) where the robot is built:
     # tau_max(d) = torque_limit_scale * tau_default * d (the run's design.torque_limit_scale).
     torque_limit_scale: float = 1.0
+    # Playback's actuator demand: a sensor of each limited design joint's stop torque (eacorl.envs.robot).
+    # Off in training, where nothing reads them: 17 on RH5 cost ~7 % of its physics step.
+    stop_sensors: bool = False
 
     def __post_init__(self) -> None:
         if not (is_finite_number(self.torque_limit_scale) and self.torque_limit_scale > 0):

@@ -60,6 +60,8 @@ class BatchedSim:
         # [N, decimation, nv] the last step's velocity after each substep: what a policy-step sample misses
         # (a joint's peak speed between two policy steps), for the actuator demand of playback.
         self.substep_qvel = torch.from_numpy(self._state_out)[:, :, self._qvel]
+        # [N, decimation, nsensordata] the last step's sensor data of each substep (the joints' stop torques).
+        self.substep_sensordata = torch.from_numpy(self._sensor_out)
         self.set_designs(robot.space.original()[None, :])
 
     def set_designs(self, designs: np.ndarray) -> None:

@@ -114,8 +114,31 @@ class Robot:
         for sensor in contact_sensors:
             self._add_contact_sensor(spec, sensor)
             changes.append(ModelChange("sensor added", f"'eacorl_contact_{sensor.name}' (net contact force)"))
-        self.changes = tuple(changes)
         self.model = compile_spec(spec, where)
+        # With design_map.stop_sensors, each limited design joint's stop torque (the joint-limit constraint's
+        # force), for the actuator demand of playback: which joints lean on their stops. Only a compiled model
+        # says which joints are limited (a range may come from a default class or autolimits), and MuJoCo
+        # refuses the sensor on any other joint.
+        limited_joints = [
+            j for j in joints if design_map.stop_sensors and self.model.jnt_limited[self.model.joint(j).id]
+        ]
+        for joint in limited_joints:
+            spec.add_sensor(
+                name=f"eacorl_limit_{joint}",
+                type=mujoco.mjtSensor.mjSENS_JOINTLIMITFRC,
+                objtype=mujoco.mjtObj.mjOBJ_JOINT,
+                objname=joint,
+            )
+        if limited_joints:
+            changes.append(
+                ModelChange(
+                    "sensor added",
+                    f"'eacorl_limit_<joint>' (joint limit force) on the {len(limited_joints)} limited "
+                    "design joints",
+                )
+            )
+            self.model = compile_spec(spec, where)
+        self.changes = tuple(changes)
         # The env reads its own sensors by address; sensors the model file defines stay as they are.
         sensor_adr = {
             self.model.sensor(i).name: int(self.model.sensor_adr[i]) for i in range(self.model.nsensor)
@@ -125,6 +148,9 @@ class Robot:
             [sensor_adr[f"eacorl_contact_{c.name}"] for c in contact_sensors], dtype=int
         )
         self.contact_sensors = tuple(contact_sensors)
+        # [J] sensor data address of each design joint's stop torque; -1 for a joint without a range (all of
+        # them without design_map.stop_sensors).
+        self.limit_sensor_adr = np.array([sensor_adr.get(f"eacorl_limit_{j}", -1) for j in joints], dtype=int)
         m = self.model
         joint_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints])
         self.sites = tuple(sites)

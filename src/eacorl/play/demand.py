@@ -4,7 +4,8 @@ Each design runs one deterministic (mean-action) episode of the evaluation's len
 of a PlaySession, all from the same start states (the env is reseeded before each design), so that the
 designs compare episode for episode. The per-step figures come from the env's own Frame, which it hands
 the task after every policy step; a stand-in task keeps a copy of each (_FrameTap), and the joint speeds
-after each physics substep of that step from the CPU backend that playback runs on (BatchedSim).
+and stop torques of each physics substep of that step from the CPU backend that playback runs on
+(BatchedSim).
 """
 
 from __future__ import annotations
@@ -42,6 +43,9 @@ class DemandRecord:
     back_emf: np.ndarray  # [J] N m s/rad: the physical model's back-EMF damping (0 in the ideal model)
     tau_original: np.ndarray  # [J] torque limit at factor 1, the figures' common unit
     qd_original: np.ndarray  # [J] speed limit at factor 1
+    # [T, E, J] the torque each joint's stop exerts (MuJoCo's joint-limit force), mean over the step's
+    # substeps; 0 for a joint without a range
+    stop_torque: np.ndarray
     contact_names: tuple[str, ...]  # the task's contact sensors
     contact_force: np.ndarray  # [T, E, C] norm of each contact sensor's force (N)
     body_bar_load: np.ndarray | None  # [T, E] the chin-up's bar load on non-hand parts (robot weights)
@@ -63,7 +67,7 @@ def record_demand(
     """RUN's best policy on the original design, then on its best design (or `design`) unless that is the
     original; one episode per environment of a PlaySession each (seed: of the start states). With
     original=False, on the best (or given) design alone."""
-    session = PlaySession(run, design, seed=seed)
+    session = PlaySession(run, design, seed=seed, stop_sensors=True)
     designs = {"original": session.space.original()}
     if not np.allclose(session.design, designs["original"]):
         designs["best" if session.is_best else "given"] = session.design
@@ -110,6 +114,7 @@ def _record(session: PlaySession, tap: _FrameTap, design: np.ndarray, label: str
         back_emf=limits.back_emf_damping[0],
         tau_original=np.asarray(robot.torque, dtype=float),
         qd_original=np.asarray(robot.velocity, dtype=float),
+        stop_torque=per_step["stop_torque"],
         contact_names=tuple(sensor.name for sensor in tap.task.contact_sensors),
         contact_force=per_step["contact_force"],
         body_bar_load=per_step.get("body_bar_load"),
@@ -128,6 +133,9 @@ class _FrameTap:
         self.task = task
         self._sim = sim
         self._dof_adr = sim.robot.dof_adr
+        adr = sim.robot.limit_sensor_adr
+        self._limited = adr >= 0
+        self._limit_adr = adr[self._limited]
         self._last: dict[str, np.ndarray] | None = None
         # The chin-up's load on the robot's other parts: what says whether the hands alone lift it.
         self._bar_load = getattr(task, "body_bar_load", None)
@@ -143,10 +151,18 @@ class _FrameTap:
             "q": _numpy(frame.q).copy(),
             "qd_substeps": _numpy(self._sim.substep_qvel[:, :, self._dof_adr]),  # indexing copies
             "contact_force": np.linalg.norm(_numpy(frame.contact_force), axis=-1),
+            "stop_torque": self._stop_torque(),
         }
         if self._bar_load is not None:
             self._last["body_bar_load"] = _numpy(self._bar_load(frame)).copy()
         return self.task.reward_terms(frame)
+
+    def _stop_torque(self) -> np.ndarray:
+        """[E, J] each joint's stop torque over the step just taken (mean over its substeps)."""
+        sensors = _numpy(self._sim.substep_sensordata[:, :, self._limit_adr])
+        stop = np.zeros((len(sensors), len(self._limited)))
+        stop[:, self._limited] = sensors.mean(axis=1)
+        return stop
 
     def take(self) -> dict[str, np.ndarray]:
         """The Frame of the step just taken; each step's is taken once."""

@@ -28,12 +28,15 @@ _FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
 class PlaySession:
-    def __init__(self, run: Path, design: np.ndarray | None = None, seed: int | None = None) -> None:
+    def __init__(
+        self, run: Path, design: np.ndarray | None = None, seed: int | None = None, stop_sensors: bool = False
+    ) -> None:
         cfg = load_run_config(run / "config.yaml")
         store = RunStore(run)
         checkpoint = store.best_policy_checkpoint("play")
         # Built once: what playback changes below (device, backend, num_envs) is no part of the design map.
-        design_map = design_map_of(cfg)
+        # stop_sensors: the stop torques of the actuator demand (eacorl.play.demand), off for a video.
+        design_map = dataclasses.replace(design_map_of(cfg), stop_sensors=stop_sensors)
         self.space: DesignSpace = design_map.space
         best = json.loads(store.best_path.read_text())
         self.is_best = design is None

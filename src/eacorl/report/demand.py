@@ -6,8 +6,8 @@ For the original design and the best (or a given) one, from the same start state
   tau = +-tau_max - (tau_max / qdot_max) qdot, on which the delivered torque sits while the drive saturates;
   both designs side by side on the same axes, in units of the original design's limits;
 - a table per joint: peak and RMS torque and peak speed (over the physics substeps) as fractions of the
-  design's limits, the share of the steps at a limit, and how close the joint came to an end of its range
-  (DEFINITION);
+  design's limits, the share of the steps at a limit, how close the joint came to an end of its range and
+  how much its stop carried (DEFINITION);
 - one episode over time: each group's |tau| / tau_max and |qdot| / qdot_max (its most loaded joint),
   beside the task's contact forces (the chin-up's bar forces and the bar's load on the body).
 
@@ -31,6 +31,7 @@ from eacorl.utils.atomic import atomic_save_figure, atomic_write_text
 
 AT_LIMIT = 0.02  # a step is at a limit within 2 % of it
 SPEED_BOUND = 1.1  # a policy that respects its design's speed limit stays within 10 % of it
+STOP_LOAD = 0.1  # a joint leans on its stop at a step where the stop's torque is at least 10 % of tau_max
 DEFINITION = (
     "Torque is the drive's: the PD torque clipped to ±τ_max(d), as a fraction |τ| / τ_max(d) (RMS over "
     "the steps); speed is |q̇| / q̇_max(d). A step is at the torque limit when |τ| ≥ "
@@ -39,7 +40,10 @@ DEFINITION = (
     "q̇_max(d); the shares are of all policy steps of all episodes. The peak speed is over every physics "
     "substep of those steps, where a speed can peak between two policy steps. The range margin is the "
     "closest the joint came to an end of its range, as a fraction of the range (0: at the end; — for a joint "
-    f"without a range); at the range end: the share of steps within {AT_LIMIT:.0%} of the range of an end."
+    f"without a range); at the range end: the share of steps within {AT_LIMIT:.0%} of the range of an end. "
+    "The stop torque is the torque the joint's stop exerts (MuJoCo's joint-limit force, its mean over "
+    "each step's substeps) as a fraction of τ_max(d), RMS over the steps; on the stop: the share of steps at "
+    f"which it is at least {STOP_LOAD:.0%} of τ_max(d): the stop, not the drive, carries part of the load."
 )
 _COLUMNS = (  # JointDemand field, table header, format
     ("peak_torque", "peak τ", "{:.2f}"),
@@ -49,6 +53,8 @@ _COLUMNS = (  # JointDemand field, table header, format
     ("at_speed_limit", "at q̇ limit", "{:.0%}"),
     ("range_margin", "range margin", "{:.2f}"),
     ("at_range_end", "at range end", "{:.0%}"),
+    ("rms_stop_torque", "RMS stop τ", "{:.2f}"),
+    ("on_stop", "on the stop", "{:.0%}"),
 )
 
 
@@ -65,6 +71,10 @@ class JointDemand:
     # left its middle); NaN for a joint without a range. At the end: within AT_LIMIT of the range of one.
     range_margin: np.ndarray
     at_range_end: np.ndarray  # share of steps with q within AT_LIMIT of the range of an end
+    # The stop's torque as a fraction of tau_max: RMS, and the share of steps at which it is at least
+    # STOP_LOAD; NaN for a joint without a range (no stop).
+    rms_stop_torque: np.ndarray
+    on_stop: np.ndarray
 
 
 def joint_demand(record: DemandRecord) -> JointDemand:
@@ -74,6 +84,7 @@ def joint_demand(record: DemandRecord) -> JointDemand:
     torque = np.abs(record.torque) / record.tau_max
     speed = np.abs(record.qd) / record.qd_max
     substep_speed = _substep_peak_speed(record)
+    stop = np.abs(record.stop_torque) / record.tau_max
 
     def peak(x: np.ndarray) -> np.ndarray:
         return np.where(valid, x, 0.0).max(axis=(0, 1))
@@ -94,6 +105,8 @@ def joint_demand(record: DemandRecord) -> JointDemand:
         at_speed_limit=mean(speed >= 1 - AT_LIMIT),
         range_margin=np.where(limited, np.where(valid, margin, np.inf).min(axis=(0, 1)), np.nan),
         at_range_end=mean(margin <= AT_LIMIT),
+        rms_stop_torque=np.where(limited, np.sqrt(mean(stop**2)), np.nan),
+        on_stop=np.where(limited, mean(stop >= STOP_LOAD), np.nan),
     )
 
 

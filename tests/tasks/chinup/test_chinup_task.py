@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import torch
 
+from eacorl.config.schema import ConfigError
 from eacorl.envs.task import Frame
 from eacorl.envs.vec_env import CodesignVecEnv
 from eacorl.tasks.chinup.config import ChinupCfg, ChinupRewardWeights
@@ -118,6 +119,32 @@ def test_terminations_and_success(home: tuple[ChinupTask, Frame]) -> None:
     up[0, 1:3, 2] = 0.1  # env 0: both feet off the floor; env 1 still standing
     np.testing.assert_array_equal(task.success(replace(frame, site_pos=up)), [True, False])
     np.testing.assert_allclose(task.episode_metrics(replace(frame, site_pos=up))["head_above_bar"], 0.05)
+
+
+@pytest.mark.parametrize(
+    ("tolerance", "expected"), [(None, [True, True]), (0.02, [False, True]), (0.1, [True, True])]
+)
+def test_a_joint_pressed_past_its_range_end_is_no_success_under_the_range_rule(
+    chinup_env: Build, tolerance: float | None, expected: list[bool]
+) -> None:
+    env = chinup_env(num_envs=2, designs=2, init_joint_noise=0.0, success_range_tolerance=tolerance)
+    task, frame = env.task, env._frame()
+    up = frame.site_pos.clone()
+    up[:, 0, 2] = (
+        task.bar[2] + 0.05
+    )  # head above the bar, both feet off the floor: a chin-up by the default rule
+    up[:, 1:3, 2] = 0.1
+    q = frame.q.clone()
+    q[0, _joint(task, "LLKnee")] = task.q_lo[_joint(task, "LLKnee")] - 0.05  # pressed 0.05 rad into its stop
+    pressed = replace(frame, site_pos=up, q=q)
+    np.testing.assert_array_equal(task.success(pressed), expected)
+    chin_up = task.reward_terms(pressed)["chin_up"]
+    assert (chin_up[0] > 0) == expected[0] and chin_up[1] > 0  # no chin-up term where it is no success
+
+
+def test_a_negative_range_tolerance_is_refused_by_name() -> None:
+    with pytest.raises(ConfigError, match="success_range_tolerance"):
+        ChinupCfg(success_range_tolerance=-0.01)
 
 
 def test_weights_default_to_the_original_and_are_overridable(chinup_env: Build) -> None:

@@ -57,6 +57,11 @@ class ChinupCfg:
     # the robot's weight (mean force over the policy step), the step is no success and the chin-up and
     # head-height terms pay nothing.
     max_body_bar_load: float = 0.05
+    # Not the original's rule (None keeps it): a step at which a design joint lies beyond an end of its range
+    # by more than this, in rad, is no success and pays no chin-up or head-height term. The original study
+    # says RH5 cannot do the chin-up "within its joint limits"; MuJoCo's joint limits are soft, and a hold
+    # pressing into a stop lets the stop carry load (docs/results/chinup_premise).
+    success_range_tolerance: float | None = None
     bar_geom: str = "bar"
     robot_root_body: str = "pelvis"  # the robot's subtree: every contact of the bar with the robot
     hand_bodies: tuple[str, ...] = ("hand_l", "hand_r")  # their subtrees may bear on the bar (ring model)
@@ -95,6 +100,11 @@ class ChinupCfg:
             0 <= self.max_body_bar_load < 1,
             "max_body_bar_load",
             f"is a fraction of the robot's weight, must lie in [0, 1), got {self.max_body_bar_load}",
+        )
+        require(
+            self.success_range_tolerance is None or self.success_range_tolerance >= 0,
+            "success_range_tolerance",
+            f"is in rad beyond a range end, must be null or non-negative, got {self.success_range_tolerance}",
         )
         for pair in self.mirror_pairs:
             require(

@@ -20,7 +20,9 @@ The hands lift the robot (SPEC.md section 4, our reading): the body load is the 
 bar on the robot less that on its hands, |F_bar->robot - F_bar->hands|, averaged over the policy step, as
 a fraction of the robot's weight m g. While it exceeds cfg.max_body_bar_load the step is no success, and
 the chin-up and head-height terms are 0; the `body_bar_load` term, min(load, 5), makes resting on the bar
-cost (the original is silent on it: weight 0 restores its reward).
+cost (the original is silent on it: weight 0 restores its reward). With cfg.success_range_tolerance set (not
+the original's rule), a step with a design joint beyond its range by more than that is no success either and
+pays no chin-up or head-height term: a chin-up "within its joint limits" (SPEC.md section 3).
 """
 
 from __future__ import annotations
@@ -172,10 +174,20 @@ class ChinupTask:
         on_robot, on_hands = frame.contact_force[:, 0], frame.contact_force[:, 1:].sum(dim=1)
         return torch.linalg.vector_norm(on_robot - on_hands, dim=1) / self.weight
 
+    def _counts(self, frame: Frame, load: torch.Tensor | None = None) -> torch.Tensor:
+        """[N] bool: the step can count as a chin-up: the hands alone lift the robot and, under the range
+        rule (cfg.success_range_tolerance), no design joint lies beyond its range by more than that."""
+        load = self.body_bar_load(frame) if load is None else load
+        counts = load <= self.cfg.max_body_bar_load
+        tolerance = self.cfg.success_range_tolerance
+        if tolerance is None:  # a config switch, the same at every step: no branch on the batch's data
+            return counts
+        return counts & ((frame.q >= self.q_lo - tolerance) & (frame.q <= self.q_hi + tolerance)).all(dim=1)
+
     def reward_terms(self, frame: Frame) -> dict[str, torch.Tensor]:
         pos, quat = self._base(frame)
         load = self.body_bar_load(frame)
-        hands_lift = load <= self.cfg.max_body_bar_load
+        counts = self._counts(frame, load)
         sites = frame.site_pos
         head = sites[:, _HEAD]
         cylinder_gap = sites[:, _GRIP_L, 1] - sites[:, _GRIP_R, 1]
@@ -185,8 +197,8 @@ class ChinupTask:
         soft_tau = self.cfg.soft_torque_limit * frame.tau_max
         zero = torch.zeros_like(load)
         return {
-            "chin_up": torch.where(hands_lift, torch.exp(-((head - self.goal) ** 2).sum(dim=1)), zero),
-            "head_height": torch.where(hands_lift, (head[:, 2] - self.home_head_height).clamp(min=0.0), zero),
+            "chin_up": torch.where(counts, torch.exp(-((head - self.goal) ** 2).sum(dim=1)), zero),
+            "head_height": torch.where(counts, (head[:, 2] - self.home_head_height).clamp(min=0.0), zero),
             "body_bar_load": load.clamp(max=_LOAD_CAP),
             "hollow_cylinder": torch.where((cylinder_gap > 0.5) & (cylinder_gap < 0.8), 0.0, 10.0).to(load),
             "base_position": torch.where(base_ok, 0.0, 20.0).to(load),
@@ -215,14 +227,13 @@ class ChinupTask:
         feet_off = (sites[:, _FOOT_L, 2] > self.cfg.feet_off_floor) & (
             sites[:, _FOOT_R, 2] > self.cfg.feet_off_floor
         )
-        hands_lift = self.body_bar_load(frame) <= self.cfg.max_body_bar_load
-        return feet_off & (sites[:, _HEAD, 2] > self.bar[2]) & hands_lift
+        return feet_off & (sites[:, _HEAD, 2] > self.bar[2]) & self._counts(frame)
 
     def episode_metrics(self, frame: Frame) -> dict[str, torch.Tensor]:
-        """head_above_bar: the head's height over the bar axis while the hands alone bear on the bar (at
+        """head_above_bar: the head's height over the bar axis at steps that can count as a chin-up (at
         other steps its start height, so a pose resting on the bar never raises the episode's maximum);
         body_bar_load: the bar's load on the robot's other parts, in robot weights."""
         load = self.body_bar_load(frame)
         head = frame.site_pos[:, _HEAD, 2]
-        head = torch.where(load <= self.cfg.max_body_bar_load, head, self.home_head_height)
+        head = torch.where(self._counts(frame, load), head, self.home_head_height)
         return {"head_above_bar": head - self.bar[2], "body_bar_load": load}
