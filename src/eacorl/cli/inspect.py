@@ -60,7 +60,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--torque-limit-scale",
         type=float,
         default=1.0,
-        help="every default torque limit times this, as design.torque_limit_scale (chinup-weak: 0.6)",
+        help="every default torque limit times this, as design.torque_limit_scale (chinup-weak: 0.5)",
     )
     p.set_defaults(func=inspect)
 

@@ -146,7 +146,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--torque-limit-scale",
         type=float,
         default=1.0,
-        help="every default torque limit times this, as design.torque_limit_scale (chinup-weak: 0.6)",
+        help="every default torque limit times this, as design.torque_limit_scale (chinup-weak: 0.5)",
     )
     p.set_defaults(func=commands.gears)
 

@@ -36,7 +36,7 @@ class DesignCfg:
     # Every design joint's default torque limit tau_default (the design map's `limits`, or the model's
     # actuator with model_actuators: use) is multiplied by this before the design's factor applies:
     # tau_max(d) = scale * tau_default * d, in every actuator model (a motor drive's constants follow from
-    # it). 1 is the robot as its design map states it; task chinup-weak is RH5 at 0.6.
+    # it). 1 is the robot as its design map states it; task chinup-weak is RH5 at 0.5.
     torque_limit_scale: float = 1.0
 
     def __post_init__(self) -> None:

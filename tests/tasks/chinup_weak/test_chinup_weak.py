@@ -1,4 +1,4 @@
-"""Task chinup-weak: the chin-up with RH5's torque limits x 0.6, and nothing else changed."""
+"""Task chinup-weak: the chin-up with RH5's torque limits x 0.5, and nothing else changed."""
 
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ def test_its_config_is_the_chinups_with_the_torque_limits_scaled(preset: str) ->
         config_to_dict(load_config("chinup-weak", preset)),
         config_to_dict(load_config("chinup", preset)),
     )
-    assert weak["design"]["torque_limit_scale"] == 0.6
+    assert weak["design"]["torque_limit_scale"] == 0.5
     assert chinup["design"]["torque_limit_scale"] == 1.0
     weak["design"]["torque_limit_scale"] = 1.0
     assert weak == {**chinup, "task": "chinup-weak"}
@@ -44,18 +44,18 @@ def test_eacorl_config_says_the_variant_is_not_the_original_studys(
 ) -> None:
     assert main(["config", "--task", "chinup-weak"]) == 0
     out = capsys.readouterr().out
-    assert "not the original study's" in out and "x 0.6" in out
-    assert yaml.safe_load(out)["design"]["torque_limit_scale"] == 0.6  # the comment keeps it a config file
+    assert "not the original study's" in out and "x 0.5" in out
+    assert yaml.safe_load(out)["design"]["torque_limit_scale"] == 0.5  # the comment keeps it a config file
 
 
 def test_a_tiny_codesign_saves_the_scale_and_its_config_builds_the_weaker_robot(tmp_path: Path) -> None:
     run = tmp_path / "run"
     assert main(["codesign", "--task", "chinup-weak", "--out", str(run), *ONE_GENERATION, *NO_RAMP]) == 0
     saved = load_run_config(run / "config.yaml")  # what `eacorl resume` builds the run from
-    assert saved.task == "chinup-weak" and saved.design.torque_limit_scale == 0.6
+    assert saved.task == "chinup-weak" and saved.design.torque_limit_scale == 0.5
     design_map = design_map_of(saved)
     robot = Robot(design_map)
-    np.testing.assert_allclose(robot.torque, 0.6 * design_map.torque)
+    np.testing.assert_allclose(robot.torque, 0.5 * design_map.torque)
     assert (run / "best.json").is_file()
 
 
